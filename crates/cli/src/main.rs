@@ -1,0 +1,35 @@
+//! `cleft`: the command-line door to the cleft solver.
+//!
+//! Each subcommand lives in its own file under `cmd/`. Exit codes: 0 success, 1 a run that failed
+//! (did not converge, I/O), 2 bad input (a file or a field that is wrong, named in the message).
+
+mod cmd;
+mod error;
+
+use clap::{Parser, Subcommand};
+
+/// Will this lobed balloon deploy, or can it stay clefted?
+#[derive(Parser, Debug)]
+#[command(name = "cleft", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Evaluate a material law at one state (for checking and for tables).
+    #[command(subcommand)]
+    Materials(cmd::materials::MaterialsCommand),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Materials(c) => cmd::materials::run(c),
+    };
+    if let Err(err) = result {
+        eprintln!("error: {err:#}");
+        std::process::exit(error::exit_code(&err));
+    }
+}

@@ -1,0 +1,10 @@
+//! The Python module `cleft._cleft`: a thin layer that converts types, releases the GIL while the
+//! solver runs, and maps errors to the `cleft` exception hierarchy. No physics lives here.
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _cleft(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
