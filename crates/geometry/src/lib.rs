@@ -1,1 +1,9 @@
-//! Geometry.
+//! Balloon design geometry for cleft (PHYSICS.md §2, §10): the Taylor curve, lobe patterns,
+//! closed-form design criteria, TOML design files and the lobed membrane mesh.
+//!
+//! Nothing here knows about the solver: the mesh is plain data ([`mesh::BalloonMesh`]).
+
+pub mod jacobi;
+pub mod taylor;
+
+pub use taylor::TaylorCurve;
