@@ -7,3 +7,7 @@ pub mod jacobi;
 pub mod taylor;
 
 pub use taylor::TaylorCurve;
+pub mod criteria;
+pub mod pattern;
+
+pub use pattern::LobePattern;
