@@ -338,7 +338,9 @@ def snapshot_3d(
         raise InputError(f"refer to node {tri.max()}, but there are {len(x)} nodes", field="triangles")
     fig, ax = _new_axes(ax, (6.5, 6.0), projection="3d")
     # Edges in the face colour (unless asked for) hide the anti-aliasing seams between triangles.
-    poly = Poly3DCollection(x[tri], linewidths=0.3, edgecolors=edgecolor or "face")
+    poly = Poly3DCollection(x[tri], linewidths=0.3)
+    ax.add_collection3d(poly)
+    poly.set_edgecolor(edgecolor or "face")
     if values is not None:
         v = np.asarray(values, dtype=float).ravel()
         if len(v) == len(x) and len(v) != len(tri):
@@ -354,7 +356,6 @@ def snapshot_3d(
         fig.colorbar(poly, ax=ax, shrink=0.6, label=label)
     else:
         poly.set_facecolor("tab:gray")
-    ax.add_collection3d(poly)
     lo, hi = x.min(axis=0), x.max(axis=0)
     c, h = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-12)
     ax.set_xlim(c[0] - h, c[0] + h)
