@@ -1,13 +1,16 @@
 //! `FilmLaw`: every film law behind one concrete type, so the solver can store one per material
 //! and call it per element without generics or dynamic dispatch.
-//!
-//! NOTE (bootstrap): only the isotropic law with the mixed criterion and Miller–Hedgepeth is
-//! implemented here so far; the materials work (issue 2) adds the other criteria, Kang–Im and
-//! StratoFilm 420 as further variants and moves each formula into its own file.
 
-use crate::law::{FilmState, LawInput, MembraneLaw, MembraneResponse, Voigt};
+use crate::criterion::WrinklingCriterion;
+use crate::isotropic::IsotropicElastic;
+use crate::law::{LawInput, MembraneLaw, MembraneResponse};
+use crate::orthotropic::Orthotropic;
+use crate::response::{isotropic_response, orthotropic_response};
+use crate::sf420::Sf420Film;
 
-/// A film constitutive law.
+pub use crate::cable::Cable;
+
+/// A film constitutive law. Stresses in Pa for strains (dimensionless) in the material axes.
 #[derive(Clone, Debug, PartialEq)]
 pub enum FilmLaw {
     /// Isotropic plane stress, Miller–Hedgepeth when wrinkled, mixed criterion.
@@ -17,58 +20,104 @@ pub enum FilmLaw {
         /// Poisson's ratio.
         poisson: f64,
     },
+    /// Isotropic plane stress, Miller–Hedgepeth when wrinkled, with a chosen criterion.
+    IsotropicCriterion {
+        /// Young's modulus, Pa.
+        young: f64,
+        /// Poisson's ratio.
+        poisson: f64,
+        /// Wrinkling criterion.
+        criterion: WrinklingCriterion,
+    },
+    /// Orthotropic `Ĉ` (Pa), Kang–Im angle search when wrinkled, with a chosen criterion.
+    KangIm {
+        /// Stiffness in the material axes, Pa.
+        stiffness: Orthotropic,
+        /// Wrinkling criterion.
+        criterion: WrinklingCriterion,
+    },
+    /// StratoFilm 420, pseudoelastic with superposition of increments, Kang–Im when wrinkled.
+    Sf420(Sf420Film),
 }
 
 impl FilmLaw {
-    /// Isotropic linear-elastic film with wrinkling (mixed criterion).
+    /// Isotropic linear-elastic film with wrinkling (mixed criterion, Miller–Hedgepeth).
     pub fn isotropic(young: f64, poisson: f64) -> Self {
         FilmLaw::Isotropic { young, poisson }
     }
-}
 
-impl MembraneLaw for FilmLaw {
-    fn respond(&self, input: &LawInput<'_>) -> MembraneResponse {
-        match *self {
-            FilmLaw::Isotropic { young, poisson } => isotropic_mixed(young, poisson, &input.strain),
+    /// Isotropic film with a chosen wrinkling criterion.
+    pub fn isotropic_with(young: f64, poisson: f64, criterion: WrinklingCriterion) -> Self {
+        FilmLaw::IsotropicCriterion {
+            young,
+            poisson,
+            criterion,
+        }
+    }
+
+    /// Orthotropic Kang–Im film.
+    pub fn kang_im(stiffness: Orthotropic, criterion: WrinklingCriterion) -> Self {
+        FilmLaw::KangIm {
+            stiffness,
+            criterion,
+        }
+    }
+
+    /// StratoFilm 420 at a temperature (K), mixed criterion.
+    pub fn sf420(temperature_k: f64) -> Self {
+        FilmLaw::Sf420(Sf420Film::new(temperature_k))
+    }
+
+    /// StratoFilm 420 at a temperature (K) with a chosen criterion.
+    pub fn sf420_with(temperature_k: f64, criterion: WrinklingCriterion) -> Self {
+        FilmLaw::Sf420(Sf420Film::with_criterion(temperature_k, criterion))
+    }
+
+    /// The largest plane-wave modulus `M` (Pa) of the taut film over all directions, for the
+    /// explicit stable time step `Δt ≤ h/√(M/ρ)`: `E/(1−ν²)` for isotropic films, `max_α C(α)11`
+    /// for orthotropic ones, the instantaneous (`D11 = D0`) value for SF420. Not for the step
+    /// loop (the orthotropic value samples 360 directions).
+    pub fn wave_modulus(&self) -> f64 {
+        match self {
+            FilmLaw::Isotropic { young, poisson }
+            | FilmLaw::IsotropicCriterion { young, poisson, .. } => {
+                young / (1.0 - poisson * poisson)
+            }
+            FilmLaw::KangIm { stiffness, .. } => stiffness.max_wave_modulus(),
+            FilmLaw::Sf420(f) => f.instantaneous_stiffness_pa().max_wave_modulus(),
         }
     }
 }
 
-fn isotropic_mixed(e: f64, nu: f64, strain: &Voigt) -> MembraneResponse {
-    let [e11, e22, g12] = *strain;
-    let f = e / (1.0 - nu * nu);
-    let s = [f * (e11 + nu * e22), f * (nu * e11 + e22), f * 0.5 * (1.0 - nu) * g12];
-    let (s_mean, s_rad) = (0.5 * (s[0] + s[1]), (0.25 * (s[0] - s[1]).powi(2) + s[2] * s[2]).sqrt());
-    if s_mean - s_rad > 0.0 {
-        let angle = 0.5 * f64::atan2(2.0 * s[2], s[0] - s[1]);
-        return MembraneResponse { stress: s, state: FilmState::Taut, wrinkle_angle: angle.rem_euclid(std::f64::consts::PI) };
-    }
-    let e12 = 0.5 * g12;
-    let eps1 = 0.5 * (e11 + e22) + (0.25 * (e11 - e22).powi(2) + e12 * e12).sqrt();
-    if eps1 <= 0.0 {
-        return MembraneResponse { stress: [0.0; 3], state: FilmState::Slack, wrinkle_angle: 0.0 };
-    }
-    let phi = 0.5 * f64::atan2(2.0 * e12, e11 - e22);
-    let (sn, cs) = phi.sin_cos();
-    let t = e * eps1;
-    MembraneResponse {
-        stress: [t * cs * cs, t * sn * sn, t * sn * cs],
-        state: FilmState::Wrinkled,
-        wrinkle_angle: phi.rem_euclid(std::f64::consts::PI),
-    }
-}
-
-/// A tendon: a bar that carries no compression (PHYSICS.md §5).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Cable {
-    /// Axial stiffness EA, N.
-    pub ea: f64,
-}
-
-impl Cable {
-    /// Axial force `N = EA·ε` for `ε > 0`, else 0 (engineering strain from the unstressed length).
+impl MembraneLaw for FilmLaw {
     #[inline]
-    pub fn axial_force(&self, strain: f64) -> f64 {
-        if strain > 0.0 { self.ea * strain } else { 0.0 }
+    fn respond(&self, input: &LawInput<'_>) -> MembraneResponse {
+        match self {
+            FilmLaw::Isotropic { young, poisson } => isotropic_response(
+                &IsotropicElastic {
+                    young: *young,
+                    poisson: *poisson,
+                },
+                WrinklingCriterion::Mixed,
+                &input.strain,
+            ),
+            FilmLaw::IsotropicCriterion {
+                young,
+                poisson,
+                criterion,
+            } => isotropic_response(
+                &IsotropicElastic {
+                    young: *young,
+                    poisson: *poisson,
+                },
+                *criterion,
+                &input.strain,
+            ),
+            FilmLaw::KangIm {
+                stiffness,
+                criterion,
+            } => orthotropic_response(stiffness, *criterion, &input.strain),
+            FilmLaw::Sf420(f) => f.respond(input),
+        }
     }
 }

@@ -1,6 +1,6 @@
 //! Constitutive laws of cleft: thin-film membranes (taut, wrinkled, slack) and no-compression
 //! tendons. Pure functions of strain (and, for the viscoelastic film, of a small per-element
-//! history); no mesh, no allocation in any evaluation.
+//! history); no mesh, no allocation in any evaluation; every law is `Send + Sync`.
 //!
 //! Conventions (PHYSICS.md §3–5):
 //! - Voigt vectors in the element's **material axes** (axis 1 = machine direction = meridian):
@@ -9,6 +9,10 @@
 //!   says MPa (the SF420 model works in MPa and seconds, and converts at its boundary).
 //! - A membrane stress is never compressive: the minor principal value of every returned stress
 //!   is ≥ −1e-9·|σ1|.
+//!
+//! One idea per module: [`isotropic`] (§4.1), [`criterion`] (§4.2), [`miller_hedgepeth`] (§4.3),
+//! [`orthotropic`] and [`kang_im`] (§4.4), [`sf420`] (§4.5), [`cable`] (§5); [`response`] puts
+//! criterion and wrinkled stress together; [`film`] is the one type the solver stores.
 
 // CONTRACT (shared with crates/core — keep these names and signatures):
 //   pub type Voigt = [f64; 3];
@@ -21,6 +25,39 @@
 
 pub mod law;
 
-pub use law::{FilmState, LawInput, MembraneLaw, MembraneResponse, StrainHistory, Voigt, MAX_INCREMENTS};
+pub use law::{
+    FilmState, LawInput, MAX_INCREMENTS, MembraneLaw, MembraneResponse, StrainHistory, Voigt,
+};
 pub mod film;
 pub use film::{Cable, FilmLaw};
+
+pub mod cable;
+pub mod criterion;
+pub mod isotropic;
+pub mod kang_im;
+pub mod matrix;
+pub mod miller_hedgepeth;
+pub mod orthotropic;
+pub mod principal;
+pub mod response;
+pub mod sf420;
+
+pub use criterion::WrinklingCriterion;
+pub use isotropic::IsotropicElastic;
+pub use kang_im::{Wrinkle, kang_im_stress};
+pub use miller_hedgepeth::{miller_hedgepeth_stiffness, miller_hedgepeth_stress};
+pub use orthotropic::Orthotropic;
+pub use response::{isotropic_response, orthotropic_response};
+pub use sf420::{Prony, PronyError, Sf420Film, Sf420Report, sf420_pseudoelastic};
+
+#[cfg(test)]
+mod thread_safety {
+    fn send_sync<T: Send + Sync>() {}
+
+    #[test]
+    fn every_law_is_send_and_sync() {
+        send_sync::<crate::FilmLaw>();
+        send_sync::<crate::Cable>();
+        send_sync::<crate::Sf420Film>();
+    }
+}

@@ -1,0 +1,250 @@
+//! The SF420 pseudoelastic film law: superposition of strain increments, wrinkling correction,
+//! and the stress nonlinearity solved per evaluation (PHYSICS.md §4.5).
+//!
+//! **Superposition.** Increment `i` (strain `Δε_i`, applied at `t_{i−1}`) seen at time `t` has the
+//! compliance `D11_i = D0 + g2·ΔD((t − t_{i−1})/(a_T·a_σ))` and the stiffness
+//! `Ê^{p,i} = [D11_i·Ŝ]⁻¹ = Ĉ1/D11_i`, where `Ŝ = [[1, S12, 0], [S12, S22, 0], [0, 0, S66]]` and
+//! `Ĉ1 = Ŝ⁻¹` ([`unit_stiffness`]) are the same for every increment at one temperature. So
+//!
+//! `σ_trial(t) = Σ_i Ê^{p,i}·Δε_i = Ĉ1·ε̃`,  `ε̃ = Σ_i Δε_i/D11_i`  (MPa),
+//!
+//! i.e. the superposed stress is that of *one* linear orthotropic film `Ĉ1` acting on the
+//! compliance-weighted strain `ε̃`.
+//!
+//! **Wrinkling correction on the superposed stress.** The criterion (§4.2) and Kang–Im (§4.4) are
+//! applied to the pair `(Ĉ1, ε̃)`, i.e. to a film with the *effective secant stiffness* `Ĉ1`
+//! whose trial stress is exactly the superposed `σ_trial`. Why this is the right pairing:
+//! (a) the taut branch returns exactly `Σ Ê^{p,i}Δε_i`; (b) Kang–Im is positively homogeneous of
+//! degree one in the strain for a fixed `Ĉ`, so for one increment (or any history whose
+//! increments are proportional) it equals Kang–Im with `Ê^p` on the real strain — the elastic
+//! pseudoelastic result of the reference work; (c) the result is uniaxial and non-negative, so
+//! the no-compression rule holds. For non-proportional histories the wrinkle direction follows
+//! `ε̃` (each increment weighted by its current stiffness), not the raw total strain: that is the
+//! direction along which the superposed stress can be uniaxial, which is what the correction
+//! needs. The strain tests of the criterion also read `ε̃` (same signs as ε for one increment).
+//!
+//! **Nonlinearity: a fixed point per evaluation.** `g2` and `a_σ` depend on the excess stress
+//! `x = max(0, σ_eff(σ) − σ0)` of the *returned* (wrinkling-corrected) stress `σ`, which in turn
+//! depends on `x`. We solve the scalar equation `h(x) = max(0, σ_eff(σ(x)) − σ0) − x = 0`
+//! rather than iterating `x ← h(x) + x` (that plain iteration has slope ≈ −0.8 at the reference
+//! state and diverges at higher stress). `σ(x)` falls as `x` grows (larger g2, smaller a_σ, so
+//! larger D11 for every increment), so `h` is decreasing, `h(0) ≥ 0` and `h(h(0)) ≤ 0`: the root
+//! is bracketed by `[0, h(0)]` and found by regula falsi (Illinois) to
+//! `|Δx| ≤ X_TOLERANCE_MPA + X_TOLERANCE_REL·x` (then the stress is converged to ~1e-12
+//! relative, since `dlnσ/dx ≈ 0.13 MPa⁻¹`); 6–12 evaluations of `h`. With at most one increment
+//! `ε̃ = ε/D11` and the wrinkled response is computed once and scaled by `1/D11(x)` per
+//! iteration (exact, by homogeneity); with more, each iteration redoes the response of `ε̃(x)`.
+//! If `h(h(0)) > 0` (possible only for non-proportional histories where σ_eff is not monotone in
+//! x), `x = h(0)` is used.
+//!
+//! History convention ([`StrainHistory`]): increment `k` starts at `start_time[k]` with total
+//! strain `start_strain[k]` and ends at `start_strain[k+1]` (the last one, still open, at the
+//! current strain), so `Δε_k = end − start_strain[k]`; `count == 0` means one increment equal to
+//! the whole strain applied at `t = 0`. Times after `t` are clamped to a zero interval.
+
+use super::compliance::{D0_PER_MPA, pseudoelastic_compliance, unit_stiffness};
+use super::prony::Prony;
+use super::shift::{Nonlinearity, a_t, sigma_eff, sigma0};
+use crate::criterion::WrinklingCriterion;
+use crate::law::{LawInput, MAX_INCREMENTS, MembraneLaw, MembraneResponse, StrainHistory, Voigt};
+use crate::orthotropic::Orthotropic;
+use crate::response::orthotropic_response;
+
+/// Absolute tolerance on the excess stress x of the fixed point, MPa.
+pub const X_TOLERANCE_MPA: f64 = 1e-11;
+/// Relative tolerance on x.
+pub const X_TOLERANCE_REL: f64 = 1e-12;
+/// Iteration cap of the fixed point (never reached in the tests: regula falsi needs ≤ ~15).
+pub const MAX_FIXED_POINT_ITERATIONS: usize = 100;
+/// Pa per MPa: the law takes strain and returns Pa; inside it works in MPa.
+const PA_PER_MPA: f64 = 1e6;
+
+/// StratoFilm 420 as a pseudoelastic, wrinkling film at a fixed temperature.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sf420Film {
+    /// Film temperature, K (constant over the analysis).
+    pub temperature_k: f64,
+    /// Wrinkling criterion (mixed by default).
+    pub criterion: WrinklingCriterion,
+    a_t: f64,
+    sigma0: f64,
+    unit: Orthotropic,
+    prony: Prony,
+}
+
+/// The increments of one evaluation, in fixed storage.
+struct Increments {
+    n: usize,
+    start: [f64; MAX_INCREMENTS],
+    strain: [Voigt; MAX_INCREMENTS],
+}
+
+impl Increments {
+    fn from(strain: &Voigt, h: &StrainHistory) -> Self {
+        let mut inc = Increments {
+            n: 1,
+            start: [0.0; MAX_INCREMENTS],
+            strain: [[0.0; 3]; MAX_INCREMENTS],
+        };
+        if h.count == 0 {
+            inc.strain[0] = *strain;
+            return inc;
+        }
+        inc.n = (h.count as usize).min(MAX_INCREMENTS);
+        for k in 0..inc.n {
+            let end = if k + 1 < inc.n {
+                h.start_strain[k + 1]
+            } else {
+                *strain
+            };
+            let s = h.start_strain[k];
+            inc.start[k] = h.start_time[k];
+            inc.strain[k] = [end[0] - s[0], end[1] - s[1], end[2] - s[2]];
+        }
+        inc
+    }
+}
+
+/// One evaluation of `σ(x)`.
+#[derive(Clone, Copy)]
+struct Trial {
+    x: f64,
+    h: f64,
+    response: MembraneResponse,
+}
+
+impl Sf420Film {
+    /// SF420 at `temperature_k` with the mixed criterion.
+    pub fn new(temperature_k: f64) -> Self {
+        Self::with_criterion(temperature_k, WrinklingCriterion::Mixed)
+    }
+
+    /// SF420 at `temperature_k` with a chosen criterion.
+    pub fn with_criterion(temperature_k: f64, criterion: WrinklingCriterion) -> Self {
+        Self {
+            temperature_k,
+            criterion,
+            a_t: a_t(temperature_k),
+            sigma0: sigma0(temperature_k),
+            unit: unit_stiffness(temperature_k),
+            prony: Prony::sf420(),
+        }
+    }
+
+    /// The instantaneous (stiffest, `D11 = D0`) orthotropic stiffness, Pa: bounds the wave
+    /// speed for an explicit time step.
+    pub fn instantaneous_stiffness_pa(&self) -> Orthotropic {
+        let f = PA_PER_MPA / D0_PER_MPA;
+        Orthotropic::new(
+            self.unit.c11 * f,
+            self.unit.c12 * f,
+            self.unit.c22 * f,
+            self.unit.c66 * f,
+        )
+    }
+
+    /// `D11` of an increment that started `elapsed` seconds ago, at nonlinearity `nl`.
+    #[inline]
+    fn d11(&self, nl: &Nonlinearity, elapsed: f64) -> f64 {
+        pseudoelastic_compliance(
+            &self.prony,
+            nl.g2,
+            elapsed.max(0.0) / (self.a_t * nl.a_sigma),
+        )
+    }
+
+    /// Response in MPa and the excess stress `x` of the converged fixed point.
+    pub fn respond_mpa(&self, input: &LawInput<'_>) -> (MembraneResponse, f64) {
+        let inc = Increments::from(&input.strain, input.history);
+        let t = input.time;
+        // With one increment the response of ε/D11 is the response of ε scaled by 1/D11.
+        let single =
+            (inc.n == 1).then(|| orthotropic_response(&self.unit, self.criterion, &inc.strain[0]));
+        let se_single = single.map(|r| sigma_eff(&r.stress));
+        let eval = |x: f64| -> Trial {
+            let nl = Nonlinearity::at_excess(x);
+            let response = if let Some(r) = single {
+                let d = self.d11(&nl, t - inc.start[0]);
+                MembraneResponse {
+                    stress: r.stress.map(|v| v / d),
+                    ..r
+                }
+            } else {
+                let mut et = [0.0; 3];
+                for k in 0..inc.n {
+                    let d = self.d11(&nl, t - inc.start[k]);
+                    for j in 0..3 {
+                        et[j] += inc.strain[k][j] / d;
+                    }
+                }
+                orthotropic_response(&self.unit, self.criterion, &et)
+            };
+            let se = match (single, se_single) {
+                (Some(_), Some(s)) => s / self.d11(&nl, t - inc.start[0]),
+                _ => sigma_eff(&response.stress),
+            };
+            Trial {
+                x,
+                h: (se - self.sigma0).max(0.0) - x,
+                response,
+            }
+        };
+        let lo = eval(0.0);
+        if lo.h <= 0.0 {
+            return (lo.response, 0.0);
+        }
+        let hi = eval(lo.h);
+        if hi.h >= 0.0 {
+            return (hi.response, hi.x);
+        }
+        let best = illinois(eval, lo, hi);
+        (best.response, best.x)
+    }
+}
+
+/// Regula falsi (Illinois) for `h(x) = 0` on a bracket with `h(a) > 0 > h(b)`.
+fn illinois(eval: impl Fn(f64) -> Trial, mut a: Trial, mut b: Trial) -> Trial {
+    let (mut ha, mut hb) = (a.h, b.h);
+    let mut side = 0i8;
+    let mut best = if a.h.abs() < b.h.abs() { a } else { b };
+    for _ in 0..MAX_FIXED_POINT_ITERATIONS {
+        if (b.x - a.x).abs() <= X_TOLERANCE_MPA + X_TOLERANCE_REL * best.x {
+            break;
+        }
+        let c = eval((a.x * hb - b.x * ha) / (hb - ha));
+        if c.h.abs() < best.h.abs() {
+            best = c;
+        }
+        if c.h == 0.0 {
+            break;
+        }
+        if c.h * hb > 0.0 {
+            b = c;
+            hb = c.h;
+            if side == -1 {
+                ha *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = c;
+            ha = c.h;
+            if side == 1 {
+                hb *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    best
+}
+
+impl MembraneLaw for Sf420Film {
+    /// Strain in, stress in Pa out (the model works in MPa inside).
+    #[inline]
+    fn respond(&self, input: &LawInput<'_>) -> MembraneResponse {
+        let (r, _) = self.respond_mpa(input);
+        MembraneResponse {
+            stress: r.stress.map(|v| v * PA_PER_MPA),
+            ..r
+        }
+    }
+}
