@@ -1,0 +1,1 @@
+//! PNG figures without system fonts (filled in below).
