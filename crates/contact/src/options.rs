@@ -1,0 +1,119 @@
+//! Options of the self-contact: stiffness rule, Verlet margin, BVH maintenance.
+
+use crate::ContactError;
+
+/// How the penalty stiffness `k` of a contact pair is chosen.
+///
+/// The contact force of a pair is `f = k (gap − d)` along the separating direction, with
+/// potential energy `½ k (gap − d)²` (its exact gradient).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Stiffness {
+    /// One stiffness for every pair, in N/m.
+    Constant(f64),
+    /// `k_pair = factor · min_i m_i / Δt²` over the (up to four) nodes of the pair, from the
+    /// nodal masses `m_i` and the time step `Δt` given by [`crate::SelfContact::set_nodal_masses`].
+    ///
+    /// Why this rule: a node of mass `m` on a spring `k` integrated by central differences is
+    /// stable for `Δt < 2 √(m/k)`, i.e. `k < 4 m/Δt²`. A node can sit in several pairs at once
+    /// (a vertex over a face is in one vertex–triangle pair and, through its edges, in a few
+    /// edge–edge pairs; the nodes of the other side take barycentric fractions w ≤ 1, adding
+    /// `Σ w² k`); counting up to ~8 overlapping pairs, `factor = 0.05` keeps the added
+    /// stiffness ≤ `0.4 m/Δt²`, a tenth of the stability limit, leaving the rest of the
+    /// budget to the membrane. The same rule serves a dynamic relaxation whose fictitious
+    /// masses are `m = ½ Δt² Σ k` (compas_dr style): contact then adds at most a few percent
+    /// of the diagonal stiffness the masses were sized for. It is stiff enough: a node that
+    /// approaches with per-step displacement `δ = v Δt` is stopped within
+    /// `δ/√factor ≈ 4.5 δ`, so keeping `δ < gap/5` keeps the surfaces apart.
+    MassScaled {
+        /// Fraction of `m/Δt²`; default 0.05 (see above).
+        factor: f64,
+    },
+}
+
+impl Default for Stiffness {
+    fn default() -> Self {
+        Stiffness::MassScaled { factor: 0.05 }
+    }
+}
+
+/// Options of [`crate::SelfContact`]. `ContactOptions::default()` documents each default.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactOptions {
+    /// Stiffness rule; default `MassScaled { factor: 0.05 }`.
+    pub stiffness: Stiffness,
+    /// Verlet margin ("skin") as a fraction of the gap; default 0.5.
+    ///
+    /// The candidate list holds every pair closer than `gap + 2·margin` when it is built; it
+    /// stays complete until some node has moved more than `margin` from where it was then
+    /// (two sides approach by at most `2·margin`), and only then is the broad phase run again.
+    /// A larger margin means rarer rebuilds but more candidates per step; 0.5·gap suits
+    /// relaxations, whose per-step motion is a small fraction of the gap.
+    pub margin_factor: f64,
+    /// Rebuild the BVH (binned SAH) when its surface-area cost `Σ area(internal node) /
+    /// area(root)` has grown past this multiple of its value right after the last rebuild;
+    /// otherwise the leaves are updated in place and refitted in parallel. Default 1.5: past it
+    /// the queries visit noticeably more nodes, and a rebuild costs about as much as one list
+    /// build.
+    pub bvh_rebuild_ratio: f64,
+    /// Also rebuild the BVH after this many list builds without one; default 64.
+    pub bvh_rebuild_every: u32,
+    /// Vertex–triangle pairs on; default true.
+    pub vertex_triangle: bool,
+    /// Edge–edge pairs on; default true.
+    pub edge_edge: bool,
+}
+
+impl Default for ContactOptions {
+    fn default() -> Self {
+        ContactOptions {
+            stiffness: Stiffness::default(),
+            margin_factor: 0.5,
+            bvh_rebuild_ratio: 1.5,
+            bvh_rebuild_every: 64,
+            vertex_triangle: true,
+            edge_edge: true,
+        }
+    }
+}
+
+impl ContactOptions {
+    /// Checks every field; the error names the field.
+    pub fn validate(&self) -> Result<(), ContactError> {
+        let bad = |field, value, why| Err(ContactError::BadOption { field, value, why });
+        match self.stiffness {
+            Stiffness::Constant(k) if !(k.is_finite() && k > 0.0) => {
+                return bad(
+                    "stiffness.Constant",
+                    k,
+                    "a positive finite stiffness in N/m",
+                );
+            }
+            Stiffness::MassScaled { factor } if !(factor.is_finite() && factor > 0.0) => {
+                return bad(
+                    "stiffness.MassScaled.factor",
+                    factor,
+                    "a positive fraction of m/Δt², e.g. 0.05",
+                );
+            }
+            _ => {}
+        }
+        if !(self.margin_factor.is_finite() && self.margin_factor > 0.0) {
+            return bad(
+                "margin_factor",
+                self.margin_factor,
+                "a positive fraction of the gap, e.g. 0.5",
+            );
+        }
+        if !(self.bvh_rebuild_ratio.is_finite() && self.bvh_rebuild_ratio >= 1.0) {
+            return bad(
+                "bvh_rebuild_ratio",
+                self.bvh_rebuild_ratio,
+                "a ratio ≥ 1, e.g. 1.5",
+            );
+        }
+        if self.bvh_rebuild_every == 0 {
+            return bad("bvh_rebuild_every", 0.0, "at least 1");
+        }
+        Ok(())
+    }
+}

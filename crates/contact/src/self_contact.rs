@@ -1,0 +1,761 @@
+//! [`SelfContact`]: frictionless penalty self-contact of a triangulated film.
+//!
+//! Per step ([`SelfContact::compute`]):
+//! 1. *Skin check* (O(n), parallel): the largest displacement of any node since the candidate
+//!    list was built. While it is ≤ `margin`, the list is still complete (Verlet list) and the
+//!    broad phase is skipped — the common case of a relaxation.
+//! 2. *Broad phase* (only when the skin is exceeded, or after a topology/mask change): triangle
+//!    and edge boxes fattened by `r = gap + 2·margin` are written into two parry BVHs in
+//!    parallel (`insert_or_update_batch_partially_parallel`), which are then refitted
+//!    (`refit_parallel`), or rebuilt when their SAH cost has degraded. Each active vertex is
+//!    queried as a point against the triangle BVH and each active edge's box against the edge
+//!    BVH (rayon, fixed chunks); pairs sharing a node are dropped, the rest are kept if their
+//!    exact distance is `< r`. The list is sorted by (vertex, triangle) / (edge, edge) and
+//!    the remembered side of each vertex–triangle pair carried over from the old list.
+//! 3. *Narrow phase* (parallel over fixed chunks of the list): exact closest points; a pair
+//!    closer than the gap contributes `f = k (gap − d)` along the separating direction,
+//!    distributed by barycentric weights.
+//! 4. *Accumulation* (sequential, in list order): the forces are added to `forces_out` and the
+//!    energies summed, so the result has the same bits for any number of threads.
+//!
+//! Separating direction: a vertex whose closest point lies inside a triangle's face is pushed
+//! along the face normal, with the side it was on remembered (refreshed every step while the
+//! pair is farther than the gap), so a vertex that was driven through a face is still pushed
+//! back to its own side (`d` is then negative and the force larger than `k·gap`). Every other
+//! configuration (closest point on an edge or a corner, edge–edge) uses the unsigned
+//! direction `(p − q)/|p − q|`. All regions are counted (a vertex near an edge sees both
+//! triangles of that edge), which keeps the energy continuous; the stiffness rule allows for
+//! that multiplicity.
+
+use std::time::{Duration, Instant};
+
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::math::Vector;
+use parry3d_f64::partitioning::{
+    Bvh, BvhBuildStrategy, BvhLeafUpdateStatus, BvhWorkspace, TraversalAction,
+};
+use rayon::prelude::*;
+
+use crate::ContactError;
+use crate::distance::{point_triangle, segment_segment};
+use crate::intersect::exact_box;
+use crate::options::{ContactOptions, Stiffness};
+use crate::topology::{Masks, masks, unique_edges, validate_mesh};
+
+type P = [f64; 3];
+
+/// Fixed chunk length of every parallel loop: the work split, and hence the order in which
+/// results are combined, does not depend on the number of threads.
+const CHUNK: usize = 1024;
+
+/// What one [`SelfContact::compute`] call found and how long it took.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactStats {
+    /// Vertex–triangle pairs closer than the gap (force-carrying).
+    pub vertex_triangle_pairs: usize,
+    /// Edge–edge pairs closer than the gap (force-carrying).
+    pub edge_edge_pairs: usize,
+    /// Candidate pairs in the current Verlet list (vertex–triangle + edge–edge).
+    pub candidates: usize,
+    /// Deepest penetration of the gap, `max (gap − d)` over active pairs, m (0 when none).
+    /// Larger than `gap` means a vertex is through a face.
+    pub max_penetration: f64,
+    /// Penalty energy `Σ ½ k (gap − d)²`, J.
+    pub energy: f64,
+    /// The candidate list was rebuilt this step (broad phase ran).
+    pub list_rebuilt: bool,
+    /// The BVHs were rebuilt (not only refitted) this step.
+    pub bvh_rebuilt: bool,
+    /// Time in the skin check and broad phase.
+    pub broad_phase: Duration,
+    /// Time in the narrow phase and accumulation.
+    pub narrow_phase: Duration,
+}
+
+impl ContactStats {
+    /// Active (force-carrying) pairs of both kinds.
+    pub fn active_pairs(&self) -> usize {
+        self.vertex_triangle_pairs + self.edge_edge_pairs
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct VtCand {
+    v: u32,
+    t: u32,
+    /// Remembered side of the vertex w.r.t. the face normal: +1, −1, 0 = unknown.
+    side: i8,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct EeCand {
+    a: u32,
+    b: u32,
+}
+
+/// One force-carrying pair: node `nodes[i]` receives `w[i]·f`.
+#[derive(Clone, Copy, Debug)]
+struct Active {
+    nodes: [u32; 4],
+    w: [f64; 4],
+    f: P,
+    energy: f64,
+    pen: f64,
+    edge_edge: bool,
+}
+
+/// One BVH with its update buffers.
+#[derive(Default)]
+struct Tree {
+    bvh: Bvh,
+    updates: Vec<(Aabb, u32, f64)>,
+    statuses: Vec<BvhLeafUpdateStatus>,
+    /// SAH cost right after the last rebuild.
+    sah_ref: f64,
+    built: bool,
+}
+
+impl Tree {
+    /// Writes the leaf boxes in `updates` into the tree: first call builds it; later calls
+    /// update in place + parallel refit, or rebuild when the SAH cost grew past `ratio`
+    /// or `force_rebuild`. Returns whether it was rebuilt.
+    fn update(&mut self, ws: &mut BvhWorkspace, ratio: f64, force_rebuild: bool) -> bool {
+        if self.updates.is_empty() {
+            return false;
+        }
+        if !self.built {
+            let leaves: Vec<Aabb> = self.updates.iter().map(|u| u.0).collect();
+            self.bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves);
+            self.sah_ref = sah_cost(&self.bvh);
+            self.built = true;
+            return true;
+        }
+        self.bvh
+            .insert_or_update_batch_partially_parallel(&self.updates, &mut self.statuses);
+        self.bvh.refit_parallel(ws);
+        let cost = sah_cost(&self.bvh);
+        if force_rebuild || cost > ratio * self.sah_ref {
+            self.bvh.rebuild(ws, BvhBuildStrategy::Binned);
+            self.sah_ref = sah_cost(&self.bvh);
+            true
+        } else {
+            false
+        }
+    }
+}
+
+/// `Σ area(internal node) / area(root)`: the expected number of internal nodes a random ray
+/// visits (the SAH cost without the leaf term); it grows as a refitted tree degrades.
+fn sah_cost(bvh: &Bvh) -> f64 {
+    let area = |lo: Vector, hi: Vector| {
+        let d = (hi - lo).max(Vector::ZERO);
+        2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
+    };
+    let root = bvh.root_aabb();
+    let ra = area(root.mins, root.maxs);
+    if ra <= 0.0 {
+        return 1.0;
+    }
+    let mut sum = 0.0;
+    bvh.traverse(|node| {
+        if !node.is_leaf() {
+            sum += area(node.mins(), node.maxs());
+        }
+        TraversalAction::Continue
+    });
+    sum / ra
+}
+
+/// Frictionless penalty self-contact of one triangulated surface (see the module docs).
+///
+/// Construct once per mesh; call [`compute`](Self::compute) every step. After the first
+/// calls (warm-up) a step allocates nothing: all buffers keep their capacity.
+pub struct SelfContact {
+    n_nodes: usize,
+    triangles: Vec<[u32; 3]>,
+    edges: Vec<[u32; 2]>,
+    edge_tris: Vec<[u32; 2]>,
+    tri_active: Vec<bool>,
+    node_excluded: Vec<bool>,
+    masks: Masks,
+    gap: f64,
+    opts: ContactOptions,
+    /// Per-node stiffness candidate: `factor·m/Δt²` (or the constant).
+    node_k: Vec<f64>,
+    masses_set: bool,
+
+    ws: BvhWorkspace,
+    tri_tree: Tree,
+    edge_tree: Tree,
+    list_builds_since_bvh_rebuild: u32,
+
+    x_ref: Vec<P>,
+    list_valid: bool,
+    vt: Vec<VtCand>,
+    vt_old: Vec<VtCand>,
+    ee: Vec<EeCand>,
+    vt_chunks: Vec<Vec<VtCand>>,
+    ee_chunks: Vec<Vec<EeCand>>,
+    act_chunks: Vec<Vec<Active>>,
+
+    list_builds: u64,
+    bvh_rebuilds: u64,
+}
+
+impl std::fmt::Debug for SelfContact {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SelfContact")
+            .field("n_nodes", &self.n_nodes)
+            .field("triangles", &self.triangles.len())
+            .field("edges", &self.edges.len())
+            .field("gap", &self.gap)
+            .field("options", &self.opts)
+            .field("candidates", &(self.vt.len() + self.ee.len()))
+            .finish()
+    }
+}
+
+impl SelfContact {
+    /// A contact model for a mesh of `n_nodes` nodes and the given triangles, keeping the
+    /// surfaces `gap` apart (m). All triangles are active and no node is excluded.
+    ///
+    /// The gap must be smaller than the distance between non-adjacent primitives of the mesh
+    /// at rest (roughly half the shortest triangle altitude), or the flat film would be in
+    /// contact with itself.
+    pub fn new(
+        n_nodes: usize,
+        triangles: &[[u32; 3]],
+        gap: f64,
+        options: ContactOptions,
+    ) -> Result<Self, ContactError> {
+        validate_mesh(n_nodes, triangles)?;
+        if !(gap.is_finite() && gap > 0.0) {
+            return Err(ContactError::BadGap(gap));
+        }
+        options.validate()?;
+        let (edges, edge_tris) = unique_edges(triangles);
+        let tri_active = vec![true; triangles.len()];
+        let node_excluded = vec![false; n_nodes];
+        let m = masks(
+            n_nodes,
+            triangles,
+            &edges,
+            &edge_tris,
+            &tri_active,
+            &node_excluded,
+        );
+        let mut s = SelfContact {
+            n_nodes,
+            triangles: triangles.to_vec(),
+            edges,
+            edge_tris,
+            tri_active,
+            node_excluded,
+            masks: m,
+            gap,
+            opts: options,
+            node_k: vec![0.0; n_nodes],
+            masses_set: false,
+            ws: BvhWorkspace::default(),
+            tri_tree: Tree::default(),
+            edge_tree: Tree::default(),
+            list_builds_since_bvh_rebuild: 0,
+            x_ref: vec![[0.0; 3]; n_nodes],
+            list_valid: false,
+            vt: Vec::new(),
+            vt_old: Vec::new(),
+            ee: Vec::new(),
+            vt_chunks: Vec::new(),
+            ee_chunks: Vec::new(),
+            act_chunks: Vec::new(),
+            list_builds: 0,
+            bvh_rebuilds: 0,
+        };
+        if let Stiffness::Constant(k) = options.stiffness {
+            s.node_k.fill(k);
+        }
+        Ok(s)
+    }
+
+    /// The contact gap (m).
+    pub fn gap(&self) -> f64 {
+        self.gap
+    }
+
+    /// The Verlet margin `margin_factor · gap` (m).
+    pub fn margin(&self) -> f64 {
+        self.opts.margin_factor * self.gap
+    }
+
+    /// The options in force.
+    pub fn options(&self) -> &ContactOptions {
+        &self.opts
+    }
+
+    /// Number of unique edges of the mesh.
+    pub fn edge_count(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// Replaces the options (validated). The candidate list is rebuilt at the next step.
+    /// Switching to `MassScaled` needs [`set_nodal_masses`](Self::set_nodal_masses) again.
+    pub fn set_options(&mut self, options: ContactOptions) -> Result<(), ContactError> {
+        options.validate()?;
+        if options.stiffness != self.opts.stiffness {
+            self.masses_set = false;
+            if let Stiffness::Constant(k) = options.stiffness {
+                self.node_k.fill(k);
+            }
+        }
+        self.opts = options;
+        self.list_valid = false;
+        Ok(())
+    }
+
+    /// Sets the stiffness rule (validated). See [`Stiffness`].
+    pub fn set_stiffness(&mut self, stiffness: Stiffness) -> Result<(), ContactError> {
+        let mut o = self.opts;
+        o.stiffness = stiffness;
+        self.set_options(o)
+    }
+
+    /// Gives the nodal masses (kg, one per node, positive) and the time step `dt` (s) used by
+    /// [`Stiffness::MassScaled`]: node `i` gets `k_i = factor·m_i/dt²`, a pair the smallest `k_i`
+    /// of its nodes. For a relaxation with fictitious masses sized for `dt = 1`, pass `dt = 1`.
+    /// Ignored (but validated) under `Stiffness::Constant`.
+    pub fn set_nodal_masses(&mut self, masses: &[f64], dt: f64) -> Result<(), ContactError> {
+        if masses.len() != self.n_nodes {
+            return Err(ContactError::LengthMismatch {
+                what: "masses",
+                per: "node",
+                expected: self.n_nodes,
+                got: masses.len(),
+            });
+        }
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(ContactError::BadTimeStep(dt));
+        }
+        if let Some((node, &mass)) = masses
+            .iter()
+            .enumerate()
+            .find(|(_, m)| !(m.is_finite() && **m > 0.0))
+        {
+            return Err(ContactError::BadMass { node, mass });
+        }
+        if let Stiffness::MassScaled { factor } = self.opts.stiffness {
+            let c = factor / (dt * dt);
+            for (k, m) in self.node_k.iter_mut().zip(masses) {
+                *k = c * m;
+            }
+            self.masses_set = true;
+        }
+        Ok(())
+    }
+
+    /// Per-triangle "active" flags (one per triangle). An inactive triangle is no contact
+    /// surface: no vertex is tested against it, its edges only take part if their other
+    /// triangle is active, and its nodes are contact vertices only if they belong to another
+    /// active triangle.
+    pub fn set_triangle_active(&mut self, active: &[bool]) -> Result<(), ContactError> {
+        if active.len() != self.triangles.len() {
+            return Err(ContactError::LengthMismatch {
+                what: "triangle_active",
+                per: "triangle",
+                expected: self.triangles.len(),
+                got: active.len(),
+            });
+        }
+        self.tri_active.copy_from_slice(active);
+        self.refresh_masks();
+        Ok(())
+    }
+
+    /// Per-node exclusions (one per node). An excluded node is never a contact vertex and its
+    /// edges take no part in edge–edge pairs; it remains a corner of its triangles, so other
+    /// vertices still meet those faces.
+    pub fn set_node_excluded(&mut self, excluded: &[bool]) -> Result<(), ContactError> {
+        if excluded.len() != self.n_nodes {
+            return Err(ContactError::LengthMismatch {
+                what: "node_excluded",
+                per: "node",
+                expected: self.n_nodes,
+                got: excluded.len(),
+            });
+        }
+        self.node_excluded.copy_from_slice(excluded);
+        self.refresh_masks();
+        Ok(())
+    }
+
+    fn refresh_masks(&mut self) {
+        self.masks = masks(
+            self.n_nodes,
+            &self.triangles,
+            &self.edges,
+            &self.edge_tris,
+            &self.tri_active,
+            &self.node_excluded,
+        );
+        self.list_valid = false;
+    }
+
+    /// Forces the broad phase at the next step (e.g. after positions were reset).
+    pub fn invalidate(&mut self) {
+        self.list_valid = false;
+    }
+
+    /// Candidate-list builds so far (broad-phase runs).
+    pub fn list_builds(&self) -> u64 {
+        self.list_builds
+    }
+
+    /// BVH rebuilds so far (the first build included).
+    pub fn bvh_rebuilds(&self) -> u64 {
+        self.bvh_rebuilds
+    }
+
+    /// One contact evaluation at `positions` (one per node): **adds** the contact forces (N)
+    /// to `forces_out` (one per node) and returns the statistics, energy included.
+    /// Deterministic: the same bits for any number of rayon threads.
+    pub fn compute(
+        &mut self,
+        positions: &[P],
+        forces_out: &mut [P],
+    ) -> Result<ContactStats, ContactError> {
+        let n = self.n_nodes;
+        for (what, len) in [
+            ("positions", positions.len()),
+            ("forces_out", forces_out.len()),
+        ] {
+            if len != n {
+                return Err(ContactError::LengthMismatch {
+                    what,
+                    per: "node",
+                    expected: n,
+                    got: len,
+                });
+            }
+        }
+        if matches!(self.opts.stiffness, Stiffness::MassScaled { .. }) && !self.masses_set {
+            return Err(ContactError::MassesNotSet);
+        }
+        let mut stats = ContactStats::default();
+        let t0 = Instant::now();
+
+        // 1. Skin check: largest squared displacement since the list was built (an infinite
+        //    value flags a non-finite position, looked up only then).
+        let margin = self.margin();
+        let worst = positions
+            .par_chunks(CHUNK)
+            .zip(self.x_ref.par_chunks(CHUNK))
+            .map(|(xs, x0s)| {
+                let mut m = 0.0f64;
+                for (x, x0) in xs.iter().zip(x0s) {
+                    let d2 =
+                        (x[0] - x0[0]).powi(2) + (x[1] - x0[1]).powi(2) + (x[2] - x0[2]).powi(2);
+                    m = if d2.is_finite() {
+                        m.max(d2)
+                    } else {
+                        f64::INFINITY
+                    };
+                }
+                m
+            })
+            .reduce(|| 0.0, f64::max);
+        if !worst.is_finite() {
+            if let Some(node) = positions
+                .iter()
+                .position(|p| p.iter().any(|x| !x.is_finite()))
+            {
+                return Err(ContactError::NonFinitePosition { node });
+            }
+        }
+        if !self.list_valid || worst > margin * margin {
+            stats.bvh_rebuilt = self.build_list(positions);
+            stats.list_rebuilt = true;
+        }
+        stats.candidates = self.vt.len() + self.ee.len();
+        let t1 = Instant::now();
+        stats.broad_phase = t1 - t0;
+
+        // 3. Narrow phase.
+        self.narrow(positions, forces_out, &mut stats);
+        stats.narrow_phase = t1.elapsed();
+        Ok(stats)
+    }
+
+    /// Broad phase: refreshes the BVHs and rebuilds the candidate lists. Returns whether a
+    /// BVH was rebuilt.
+    fn build_list(&mut self, positions: &[P]) -> bool {
+        self.list_builds += 1;
+        self.x_ref.copy_from_slice(positions);
+        self.list_valid = true;
+        let r = self.gap + 2.0 * self.margin();
+        let fat = Vector::splat(r);
+
+        // Leaf boxes.
+        let tris = &self.triangles;
+        fill_parallel(&mut self.tri_tree.updates, tris.len(), |i| {
+            let t = tris[i];
+            let b = exact_box(&[
+                positions[t[0] as usize],
+                positions[t[1] as usize],
+                positions[t[2] as usize],
+            ]);
+            (Aabb::new(b.mins - fat, b.maxs + fat), i as u32, 0.0)
+        });
+        let edges = &self.edges;
+        fill_parallel(&mut self.edge_tree.updates, edges.len(), |i| {
+            let e = edges[i];
+            let b = exact_box(&[positions[e[0] as usize], positions[e[1] as usize]]);
+            (Aabb::new(b.mins - fat, b.maxs + fat), i as u32, 0.0)
+        });
+        let force = self.list_builds_since_bvh_rebuild + 1 >= self.opts.bvh_rebuild_every;
+        let ratio = self.opts.bvh_rebuild_ratio;
+        let mut rebuilt = false;
+        if self.opts.vertex_triangle {
+            rebuilt |= self.tri_tree.update(&mut self.ws, ratio, force);
+        }
+        if self.opts.edge_edge {
+            rebuilt |= self.edge_tree.update(&mut self.ws, ratio, force);
+        }
+        if rebuilt {
+            self.bvh_rebuilds += 1;
+            self.list_builds_since_bvh_rebuild = 0;
+        } else {
+            self.list_builds_since_bvh_rebuild += 1;
+        }
+
+        // Vertex–triangle candidates.
+        std::mem::swap(&mut self.vt, &mut self.vt_old);
+        self.vt.clear();
+        if self.opts.vertex_triangle && self.tri_tree.built {
+            let verts = &self.masks.vertices;
+            let nchunks = verts.len().div_ceil(CHUNK);
+            if self.vt_chunks.len() < nchunks {
+                self.vt_chunks.resize_with(nchunks, Vec::new);
+            }
+            let bvh = &self.tri_tree.bvh;
+            let tri_active = &self.tri_active;
+            verts
+                .par_chunks(CHUNK)
+                .zip(self.vt_chunks[..nchunks].par_iter_mut())
+                .for_each(|(vs, out)| {
+                    out.clear();
+                    for &v in vs {
+                        let p = Vector::from_array(positions[v as usize]);
+                        let q = Aabb::new(p, p);
+                        let start = out.len();
+                        for t in bvh.intersect_aabb(&q) {
+                            let tri = tris[t as usize];
+                            if !tri_active[t as usize] || tri.contains(&v) {
+                                continue;
+                            }
+                            let [a, b, c] = tri.map(|i| Vector::from_array(positions[i as usize]));
+                            let pt = point_triangle(p, a, b, c);
+                            if (p - pt.closest).length_squared() < r * r {
+                                out.push(VtCand { v, t, side: 0 });
+                            }
+                        }
+                        out[start..].sort_unstable();
+                    }
+                });
+            for c in &self.vt_chunks[..nchunks] {
+                self.vt.extend_from_slice(c);
+            }
+            // Carry the remembered sides over (both lists sorted by (v, t)).
+            let mut j = 0;
+            for c in self.vt.iter_mut() {
+                while j < self.vt_old.len() && (self.vt_old[j].v, self.vt_old[j].t) < (c.v, c.t) {
+                    j += 1;
+                }
+                if j < self.vt_old.len() && (self.vt_old[j].v, self.vt_old[j].t) == (c.v, c.t) {
+                    c.side = self.vt_old[j].side;
+                }
+            }
+        }
+
+        // Edge–edge candidates.
+        self.ee.clear();
+        if self.opts.edge_edge && self.edge_tree.built {
+            let elist = &self.masks.edges;
+            let nchunks = elist.len().div_ceil(CHUNK);
+            if self.ee_chunks.len() < nchunks {
+                self.ee_chunks.resize_with(nchunks, Vec::new);
+            }
+            let bvh = &self.edge_tree.bvh;
+            let edge_on = &self.masks.edge_on;
+            elist
+                .par_chunks(CHUNK)
+                .zip(self.ee_chunks[..nchunks].par_iter_mut())
+                .for_each(|(es, out)| {
+                    out.clear();
+                    for &ea in es {
+                        let e = edges[ea as usize];
+                        let (p0, p1) = (
+                            Vector::from_array(positions[e[0] as usize]),
+                            Vector::from_array(positions[e[1] as usize]),
+                        );
+                        let q = Aabb::new(p0.min(p1), p0.max(p1));
+                        let start = out.len();
+                        for eb in bvh.intersect_aabb(&q) {
+                            if eb <= ea || !edge_on[eb as usize] {
+                                continue;
+                            }
+                            let f = edges[eb as usize];
+                            if f[0] == e[0] || f[0] == e[1] || f[1] == e[0] || f[1] == e[1] {
+                                continue;
+                            }
+                            let ss = segment_segment(
+                                p0,
+                                p1,
+                                Vector::from_array(positions[f[0] as usize]),
+                                Vector::from_array(positions[f[1] as usize]),
+                            );
+                            if (ss.p - ss.q).length_squared() < r * r {
+                                out.push(EeCand { a: ea, b: eb });
+                            }
+                        }
+                        out[start..].sort_unstable();
+                    }
+                });
+            for c in &self.ee_chunks[..nchunks] {
+                self.ee.extend_from_slice(c);
+            }
+        }
+        rebuilt
+    }
+
+    fn narrow(&mut self, positions: &[P], forces_out: &mut [P], stats: &mut ContactStats) {
+        let gap = self.gap;
+        let nvt = self.vt.len().div_ceil(CHUNK);
+        let nee = self.ee.len().div_ceil(CHUNK);
+        if self.act_chunks.len() < nvt + nee {
+            self.act_chunks.resize_with(nvt + nee, Vec::new);
+        }
+        let (act_vt, act_ee) = self.act_chunks[..nvt + nee].split_at_mut(nvt);
+        let tris = &self.triangles;
+        let edges = &self.edges;
+        let node_k = &self.node_k;
+        let x = |i: u32| Vector::from_array(positions[i as usize]);
+
+        self.vt
+            .par_chunks_mut(CHUNK)
+            .zip(act_vt.par_iter_mut())
+            .for_each(|(cands, out)| {
+                out.clear();
+                for c in cands.iter_mut() {
+                    let tri = tris[c.t as usize];
+                    let p = x(c.v);
+                    let [a, b, cc] = tri.map(x);
+                    let pt = point_triangle(p, a, b, cc);
+                    let sep = p - pt.closest;
+                    let dist = sep.length();
+                    let (d, u) = if pt.in_face {
+                        let nrm = (b - a).cross(cc - a).normalize_or_zero();
+                        let h = nrm.dot(sep);
+                        if (c.side == 0 || dist >= gap) && h != 0.0 {
+                            c.side = if h > 0.0 { 1 } else { -1 };
+                        }
+                        let s = if c.side == 0 { 1.0 } else { c.side as f64 };
+                        (s * h, nrm * s)
+                    } else {
+                        if dist <= 0.0 {
+                            continue;
+                        }
+                        (dist, sep / dist)
+                    };
+                    if d >= gap || u == Vector::ZERO {
+                        continue;
+                    }
+                    let k = node_k[c.v as usize]
+                        .min(node_k[tri[0] as usize])
+                        .min(node_k[tri[1] as usize])
+                        .min(node_k[tri[2] as usize]);
+                    let pen = gap - d;
+                    out.push(Active {
+                        nodes: [c.v, tri[0], tri[1], tri[2]],
+                        w: [1.0, -pt.bary[0], -pt.bary[1], -pt.bary[2]],
+                        f: (u * (k * pen)).to_array(),
+                        energy: 0.5 * k * pen * pen,
+                        pen,
+                        edge_edge: false,
+                    });
+                }
+            });
+
+        self.ee
+            .par_chunks(CHUNK)
+            .zip(act_ee.par_iter_mut())
+            .for_each(|(cands, out)| {
+                out.clear();
+                for c in cands {
+                    let (e, f) = (edges[c.a as usize], edges[c.b as usize]);
+                    let ss = segment_segment(x(e[0]), x(e[1]), x(f[0]), x(f[1]));
+                    let sep = ss.p - ss.q;
+                    let d = sep.length();
+                    if d >= gap || d <= 0.0 {
+                        continue;
+                    }
+                    let u = sep / d;
+                    let k = node_k[e[0] as usize]
+                        .min(node_k[e[1] as usize])
+                        .min(node_k[f[0] as usize])
+                        .min(node_k[f[1] as usize]);
+                    let pen = gap - d;
+                    out.push(Active {
+                        nodes: [e[0], e[1], f[0], f[1]],
+                        w: [1.0 - ss.s, ss.s, -(1.0 - ss.t), -ss.t],
+                        f: (u * (k * pen)).to_array(),
+                        energy: 0.5 * k * pen * pen,
+                        pen,
+                        edge_edge: true,
+                    });
+                }
+            });
+
+        // 4. Sequential accumulation in list order: deterministic.
+        for chunk in &self.act_chunks[..nvt + nee] {
+            for a in chunk {
+                for i in 0..4 {
+                    let fo = &mut forces_out[a.nodes[i] as usize];
+                    fo[0] += a.w[i] * a.f[0];
+                    fo[1] += a.w[i] * a.f[1];
+                    fo[2] += a.w[i] * a.f[2];
+                }
+                stats.energy += a.energy;
+                stats.max_penetration = stats.max_penetration.max(a.pen);
+                if a.edge_edge {
+                    stats.edge_edge_pairs += 1;
+                } else {
+                    stats.vertex_triangle_pairs += 1;
+                }
+            }
+        }
+    }
+
+    /// The current candidate pairs (for tests and diagnostics): vertex–triangle as
+    /// `(vertex, triangle)` and edge–edge as pairs of node pairs, both sorted.
+    pub fn candidates(&self) -> (Vec<(u32, u32)>, Vec<([u32; 2], [u32; 2])>) {
+        let vt = self.vt.iter().map(|c| (c.v, c.t)).collect();
+        let ee = self
+            .ee
+            .iter()
+            .map(|c| (self.edges[c.a as usize], self.edges[c.b as usize]))
+            .collect();
+        (vt, ee)
+    }
+}
+
+/// Resizes `buf` to `n` and fills entry `i` with `f(i)` in parallel (no allocation once the
+/// buffer has grown).
+fn fill_parallel<T: Send + Copy, F: Fn(usize) -> T + Sync>(buf: &mut Vec<T>, n: usize, f: F) {
+    if buf.len() != n {
+        if n == 0 {
+            buf.clear();
+            return;
+        }
+        buf.resize(n, f(0));
+    }
+    buf.par_iter_mut().enumerate().for_each(|(i, x)| *x = f(i));
+}
