@@ -2,4 +2,12 @@
 
 from ._cleft import __version__
 
+# Pure-Python parts (need no solver). `cleft.sweep` is the function; its helpers live in the
+# module `cleft.sweep` (import them with `from cleft.sweep import apply_overrides`).
+from . import analysis, plot
+from .errors import CleftError, DivergedError, InputError, InterruptedRun
+from .sweep import sweep
+
 __all__ = ["__version__"]
+__all__ += ["analysis", "plot", "sweep"]
+__all__ += ["CleftError", "InputError", "DivergedError", "InterruptedRun"]

@@ -1,0 +1,148 @@
+"""cleft.sweep: grids, overrides, design files and the executors (local processes, Dask).
+
+The runner used here is a real but cheap function (Farley's CF and Calladine's parameter from
+cleft.analysis, evaluated on the swept design), so these tests prove the sweep machinery —
+grid expansion, overrides, pickling to other processes, result order and tables — against
+REFERENCE.md values. The sweep of real clefting tests (`cleft.cleft_test` on a coarse balloon,
+3 points on a Dask LocalCluster) is added when the native clefting-test API lands.
+"""
+
+import math
+import os
+from concurrent.futures import ThreadPoolExecutor
+
+import pytest
+
+import cleft
+from cleft import analysis
+from cleft.errors import CleftError, InputError
+from cleft.sweep import apply_overrides, grid_points, load_design
+from cleft.sweep import sweep as run_sweep
+
+BASE = {
+    "name": "test-design",
+    "lobes": {"n": 280, "alpha_deg": 35.7, "pattern": "constant-angle"},
+    "film": {"E_MPa": 300.0, "t_um": [20.0, 38.0]},
+}
+
+
+def farley_runner(design, extra=0.0):
+    """Closed-form criteria of the design, plus the pid of the process that ran it."""
+    n, a = design["lobes"]["n"], design["lobes"]["alpha_deg"]
+    return {
+        "CF": analysis.farley_cf(n, a, degrees=True) + extra,
+        "calladine": analysis.calladine(n, a, degrees=True),
+        "pid": os.getpid(),
+    }
+
+
+def failing_runner(design):
+    if design["lobes"]["n"] == 200:
+        raise cleft.DivergedError("non-finite position at node 7")
+    return {"ok": True}
+
+
+def test_grid_points_cartesian_product_last_key_fastest():
+    pts = grid_points({"a": [1, 2], "b.c": ["x", "y", "z"]})
+    assert len(pts) == 6
+    assert pts[0] == {"a": 1, "b.c": "x"} and pts[1] == {"a": 1, "b.c": "y"}
+    assert pts[-1] == {"a": 2, "b.c": "z"}
+    assert grid_points([{"a": 1}, {"a": 5, "b": 2}]) == [{"a": 1}, {"a": 5, "b": 2}]
+    with pytest.raises(InputError, match="grid.a"):
+        grid_points({"a": []})
+    with pytest.raises(InputError, match="list"):
+        grid_points({"a": 3})
+
+
+def test_apply_overrides_by_dotted_path():
+    d = apply_overrides(BASE, {"lobes.n": 200, "film.t_um.1": 25.0})
+    assert d["lobes"]["n"] == 200 and d["film"]["t_um"] == [20.0, 25.0]
+    assert BASE["lobes"]["n"] == 280 and BASE["film"]["t_um"] == [20.0, 38.0]  # base untouched
+    with pytest.raises(InputError, match="lobes.nn") as e:
+        apply_overrides(BASE, {"lobes.nn": 3})
+    assert "alpha_deg" in str(e.value)  # lists what exists
+    with pytest.raises(InputError, match="film.t_um.5"):
+        apply_overrides(BASE, {"film.t_um.5": 1.0})
+    with pytest.raises(InputError, match="not a table"):
+        apply_overrides(BASE, {"name.x": 1})
+    assert apply_overrides(BASE, {"new.deep.key": 1}, strict=False)["new"]["deep"]["key"] == 1
+
+
+def test_load_design_from_toml(tmp_path):
+    p = tmp_path / "d.toml"
+    p.write_text('name = "t"\n[lobes]\nn = 280\nalpha_deg = 35.7\n')
+    d = load_design(p)
+    assert d == {"name": "t", "lobes": {"n": 280, "alpha_deg": 35.7}}
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[lobes\nn = 1\n")
+    with pytest.raises(InputError, match="bad.toml"):
+        load_design(bad)
+    with pytest.raises(InputError, match="nope.toml"):
+        load_design(tmp_path / "nope.toml")
+    rows = run_sweep(p, {"lobes.alpha_deg": [35.7]}, ThreadPoolExecutor(1), farley_runner)
+    assert rows[0]["CF"] == pytest.approx(34.965, rel=1e-4)  # REFERENCE: Farley CF, n=280, 35.7°
+
+
+def test_sweep_default_process_pool_order_and_values():
+    grid = {"lobes.n": [200, 280], "lobes.alpha_deg": [55.0, 35.7]}
+    rows = run_sweep(BASE, grid, runner=farley_runner, options={"extra": 0.0}, max_workers=2)
+    assert [(r["lobes.n"], r["lobes.alpha_deg"]) for r in rows] == [
+        (200, 55.0), (200, 35.7), (280, 55.0), (280, 35.7)
+    ]
+    assert [r["point"] for r in rows] == [0, 1, 2, 3]
+    assert rows[3]["CF"] == pytest.approx(34.965, rel=1e-4)  # REFERENCE Farley CF
+    assert rows[0]["calladine"] == pytest.approx(181.0, rel=1e-2)  # REFERENCE Calladine n=200, 55°
+    assert all(r["pid"] != os.getpid() for r in rows)  # ran in other processes
+
+
+def test_sweep_errors_recorded_or_raised():
+    grid = [{"lobes.n": 280}, {"lobes.n": 200}]
+    rows = run_sweep(BASE, grid, ThreadPoolExecutor(2), failing_runner, errors="record")
+    assert rows[0]["ok"] is True and "error" not in rows[0]
+    assert rows[1]["error"] == "DivergedError: non-finite position at node 7"
+    with pytest.raises(cleft.DivergedError):
+        run_sweep(BASE, grid, ThreadPoolExecutor(2), failing_runner)
+    with pytest.raises(InputError, match="submit"):
+        run_sweep(BASE, grid, executor=object(), runner=failing_runner)
+
+
+def test_default_runner_is_resolved_lazily():
+    if hasattr(cleft, "cleft_test"):
+        pytest.skip("the native clefting test exists; covered by the real sweep test")
+    with pytest.raises(CleftError, match="cleft_test is not available"):
+        run_sweep(BASE, {"lobes.n": [200]}, ThreadPoolExecutor(1))
+
+
+def test_sweep_on_dask_local_cluster():
+    """A 3-point sweep on a Dask LocalCluster with two worker processes (the machinery; the
+    3-point clefting-test sweep of a coarse balloon replaces the runner when the native API
+    lands)."""
+    distributed = pytest.importorskip("distributed")
+    pd = pytest.importorskip("pandas")
+    import sys
+
+    import cloudpickle
+
+    # The workers are fresh interpreters that cannot import this test module: ship its
+    # functions by value.
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    try:
+        with distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster, distributed.Client(cluster) as client:
+            grid = [
+                {"lobes.n": 280, "lobes.alpha_deg": 35.7},
+                {"lobes.n": 200, "lobes.alpha_deg": 98.1},
+                {"lobes.n": 200, "lobes.alpha_deg": 1.8},
+            ]
+            df = run_sweep(BASE, grid, client, farley_runner, as_frame=True)
+    finally:
+        cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
+    assert isinstance(df, pd.DataFrame) and len(df) == 3
+    assert df.loc[0, "CF"] == pytest.approx(34.965, rel=1e-4)
+    assert df.loc[1, "calladine"] == pytest.approx(767.0, rel=1e-2)
+    assert df.loc[2, "calladine"] == pytest.approx(0.035, rel=1e-2)
+    assert (df["pid"] != os.getpid()).all()
+    # Independent of the executor: the same as computing each point directly.
+    for i, p in enumerate(grid):
+        assert df.loc[i, "CF"] == analysis.farley_cf(p["lobes.n"], p["lobes.alpha_deg"], degrees=True)
