@@ -11,3 +11,8 @@ pub mod criteria;
 pub mod pattern;
 
 pub use pattern::LobePattern;
+pub mod design;
+pub mod error;
+
+pub use design::{Design, DesignSummary};
+pub use error::{DesignError, MeshError};

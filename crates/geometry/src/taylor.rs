@@ -10,7 +10,7 @@
 //! `s ∈ [0, S0]`, `S0 = √2·K·R = 2.622058 R`; half-height `R(2E − K)/√2 = 0.599070 R`. The same curve
 //! solves `dz/dr = r²/√(R⁴ − r⁴)` on each half, which the tests use as an independent check.
 
-use crate::jacobi::{complete_e, complete_k, incomplete_e, incomplete_f, sn_cn_dn, am};
+use crate::jacobi::{am, complete_e, complete_k, incomplete_e, incomplete_f, sn_cn_dn};
 use std::f64::consts::SQRT_2;
 
 /// Elliptic parameter of the Taylor curve, `m = k² = ½`.
@@ -33,7 +33,11 @@ pub fn length_over_radius() -> f64 {
 impl TaylorCurve {
     /// The curve with equatorial radius `radius` (m).
     pub fn from_radius(radius: f64) -> Self {
-        Self { radius, k: complete_k(M), e: complete_e(M) }
+        Self {
+            radius,
+            k: complete_k(M),
+            e: complete_e(M),
+        }
     }
 
     /// The curve whose pole-to-pole length is `s0` (m): `R = S0/(√2 K)`.
@@ -93,10 +97,16 @@ impl TaylorCurve {
     /// Enclosed volume of the surface of revolution between arc lengths `s_a < s_b`, closed by flat
     /// discs: `π ∫ r² dz = π ∫ r² cn² ds` (composite 5-point Gauss–Legendre, 400 panels).
     pub fn volume_between(&self, s_a: f64, s_b: f64) -> f64 {
-        std::f64::consts::PI * gauss_legendre(|s| {
-            let r = self.r(s);
-            r * r * self.tangent(s).1
-        }, s_a, s_b, 400)
+        std::f64::consts::PI
+            * gauss_legendre(
+                |s| {
+                    let r = self.r(s);
+                    r * r * self.tangent(s).1
+                },
+                s_a,
+                s_b,
+                400,
+            )
     }
 
     /// Enclosed volume of the whole surface of revolution, `≈ 2.745812 R³`.
@@ -107,8 +117,20 @@ impl TaylorCurve {
 
 /// Composite 5-point Gauss–Legendre quadrature of `f` on `[a, b]` with `panels` panels.
 pub fn gauss_legendre(f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
-    const X: [f64; 5] = [0.0, -0.538_469_310_105_683_1, 0.538_469_310_105_683_1, -0.906_179_845_938_664, 0.906_179_845_938_664];
-    const W: [f64; 5] = [0.568_888_888_888_888_9, 0.478_628_670_499_366_5, 0.478_628_670_499_366_5, 0.236_926_885_056_189_1, 0.236_926_885_056_189_1];
+    const X: [f64; 5] = [
+        0.0,
+        -0.538_469_310_105_683_1,
+        0.538_469_310_105_683_1,
+        -0.906_179_845_938_664,
+        0.906_179_845_938_664,
+    ];
+    const W: [f64; 5] = [
+        0.568_888_888_888_888_9,
+        0.478_628_670_499_366_5,
+        0.478_628_670_499_366_5,
+        0.236_926_885_056_189_1,
+        0.236_926_885_056_189_1,
+    ];
     let h = (b - a) / panels as f64;
     let mut sum = 0.0;
     for p in 0..panels {
