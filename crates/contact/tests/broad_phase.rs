@@ -1,0 +1,109 @@
+//! The BVH + Verlet-list candidate set equals a brute-force O(n²) search on random meshes.
+
+mod common;
+use cleft_contact::distance::{point_triangle, segment_segment};
+use cleft_contact::{ContactOptions, SelfContact, Stiffness};
+use common::{P, Rng, grid, merge};
+use parry3d_f64::math::Vector;
+use proptest::prelude::*;
+
+fn v(p: P) -> Vector {
+    Vector::from_array(p)
+}
+
+/// Brute force over all vertex–triangle and edge–edge pairs sharing no node: those closer
+/// than `r`.
+fn brute(pos: &[P], tris: &[[u32; 3]], r: f64) -> (Vec<(u32, u32)>, Vec<([u32; 2], [u32; 2])>) {
+    let mut vt = Vec::new();
+    for (i, p) in pos.iter().enumerate() {
+        for (t, tri) in tris.iter().enumerate() {
+            if tri.contains(&(i as u32)) {
+                continue;
+            }
+            let pt = point_triangle(
+                v(*p),
+                v(pos[tri[0] as usize]),
+                v(pos[tri[1] as usize]),
+                v(pos[tri[2] as usize]),
+            );
+            if (v(*p) - pt.closest).length() < r {
+                vt.push((i as u32, t as u32));
+            }
+        }
+    }
+    let mut edges: Vec<[u32; 2]> = tris
+        .iter()
+        .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])
+        .map(|[a, b]| [a.min(b), a.max(b)])
+        .collect();
+    edges.sort();
+    edges.dedup();
+    let mut ee = Vec::new();
+    for (i, e) in edges.iter().enumerate() {
+        for f in &edges[i + 1..] {
+            if e.iter().any(|x| f.contains(x)) {
+                continue;
+            }
+            let s = segment_segment(
+                v(pos[e[0] as usize]),
+                v(pos[e[1] as usize]),
+                v(pos[f[0] as usize]),
+                v(pos[f[1] as usize]),
+            );
+            if (s.p - s.q).length() < r {
+                ee.push((*e, *f));
+            }
+        }
+    }
+    (vt, ee)
+}
+
+/// A random crumpled mesh: a 5×5 sheet and a second 4×4 sheet, both with large random
+/// displacements, so the pairs come in every configuration (face, edge, corner, skew).
+fn random_mesh(seed: u64, gap: f64) -> (Vec<P>, Vec<[u32; 3]>) {
+    let mut rng = Rng(seed);
+    let mut a = grid(5, 5, 0.1, |u, v| [u, v, 0.0]);
+    let b = grid(4, 4, 0.1, |u, v| [u + 0.05, v + 0.05, 0.5 * gap]);
+    merge(&mut a, b);
+    for p in a.0.iter_mut() {
+        for x in p.iter_mut() {
+            *x += rng.uniform(-3.0, 3.0) * gap;
+        }
+    }
+    a
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    #[test]
+    fn bvh_candidates_equal_brute_force(seed in any::<u64>(), moves in 1usize..6) {
+        let gap = 0.02;
+        let (mut pos, tris) = random_mesh(seed, gap);
+        let opts = ContactOptions { stiffness: Stiffness::Constant(1e3), ..ContactOptions::default() };
+        let mut c = SelfContact::new(pos.len(), &tris, gap, opts).unwrap();
+        let r = gap + 2.0 * c.margin();
+        let mut f = vec![[0.0; 3]; pos.len()];
+        let mut rng = Rng(seed ^ 0xABCD);
+        for step in 0..moves {
+            let s = c.compute(&pos, &mut f).unwrap();
+            if s.list_rebuilt {
+                // Right after a broad phase the list is exactly the pairs within r.
+                let (bvt, bee) = brute(&pos, &tris, r);
+                let (cvt, cee) = c.candidates();
+                prop_assert_eq!(&cvt, &bvt, "step {}", step);
+                prop_assert_eq!(&cee, &bee, "step {}", step);
+            }
+            // At every step the force-carrying pairs are exactly the pairs within the gap.
+            let (gvt, gee) = brute(&pos, &tris, gap);
+            prop_assert_eq!(s.vertex_triangle_pairs, gvt.len(), "step {}", step);
+            prop_assert_eq!(s.edge_edge_pairs, gee.len(), "step {}", step);
+            // Random motion: sometimes within the margin (list kept), sometimes beyond.
+            let amp = rng.uniform(0.0, 1.0) * c.margin();
+            for p in pos.iter_mut() {
+                for x in p.iter_mut() {
+                    *x += rng.uniform(-amp, amp) / 3f64.sqrt();
+                }
+            }
+        }
+    }
+}
