@@ -6,8 +6,9 @@ from ._cleft import __version__
 # module `cleft.sweep` (import them with `from cleft.sweep import apply_overrides`).
 from . import analysis, plot
 from .errors import CleftError, DivergedError, InputError, InterruptedRun
+from .runs import Run, read_run
 from .sweep import sweep
 
 __all__ = ["__version__"]
-__all__ += ["analysis", "plot", "sweep"]
+__all__ += ["analysis", "plot", "sweep", "read_run", "Run"]
 __all__ += ["CleftError", "InputError", "DivergedError", "InterruptedRun"]
