@@ -7,9 +7,9 @@ REFERENCE.md values. The sweep of real clefting tests (`cleft.cleft_test` on a c
 3 points on a Dask LocalCluster) is added when the native clefting-test API lands.
 """
 
-import math
 import os
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 import pytest
 
@@ -19,16 +19,19 @@ from cleft.errors import CleftError, InputError
 from cleft.sweep import apply_overrides, grid_points, load_design
 from cleft.sweep import sweep as run_sweep
 
+DESIGN = Path(__file__).resolve().parents[3] / "data" / "designs" / "nasa-b1.toml"
+# A design dict in the layout of data/designs/*.toml, with a list to test index paths.
 BASE = {
     "name": "test-design",
-    "lobes": {"n": 280, "alpha_deg": 35.7, "pattern": "constant-angle"},
-    "film": {"E_MPa": 300.0, "t_um": [20.0, 38.0]},
+    "lobes": 280,
+    "pattern": {"kind": "constant-angle", "alpha_eq_deg": 35.7},
+    "film": {"youngs_modulus_pa": 2.5e8, "layers_m": [2.0e-5, 3.8e-5]},
 }
 
 
 def farley_runner(design, extra=0.0):
     """Closed-form criteria of the design, plus the pid of the process that ran it."""
-    n, a = design["lobes"]["n"], design["lobes"]["alpha_deg"]
+    n, a = design["lobes"], design["pattern"]["alpha_eq_deg"]
     return {
         "CF": analysis.farley_cf(n, a, degrees=True) + extra,
         "calladine": analysis.calladine(n, a, degrees=True),
@@ -37,7 +40,7 @@ def farley_runner(design, extra=0.0):
 
 
 def failing_runner(design):
-    if design["lobes"]["n"] == 200:
+    if design["lobes"] == 200:
         raise cleft.DivergedError("non-finite position at node 7")
     return {"ok": True}
 
@@ -55,14 +58,14 @@ def test_grid_points_cartesian_product_last_key_fastest():
 
 
 def test_apply_overrides_by_dotted_path():
-    d = apply_overrides(BASE, {"lobes.n": 200, "film.t_um.1": 25.0})
-    assert d["lobes"]["n"] == 200 and d["film"]["t_um"] == [20.0, 25.0]
-    assert BASE["lobes"]["n"] == 280 and BASE["film"]["t_um"] == [20.0, 38.0]  # base untouched
-    with pytest.raises(InputError, match="lobes.nn") as e:
-        apply_overrides(BASE, {"lobes.nn": 3})
-    assert "alpha_deg" in str(e.value)  # lists what exists
-    with pytest.raises(InputError, match="film.t_um.5"):
-        apply_overrides(BASE, {"film.t_um.5": 1.0})
+    d = apply_overrides(BASE, {"lobes": 200, "film.layers_m.1": 2.5e-5})
+    assert d["lobes"] == 200 and d["film"]["layers_m"] == [2.0e-5, 2.5e-5]
+    assert BASE["lobes"] == 280 and BASE["film"]["layers_m"] == [2.0e-5, 3.8e-5]  # untouched
+    with pytest.raises(InputError, match="pattern.alpha_deg") as e:
+        apply_overrides(BASE, {"pattern.alpha_deg": 3})
+    assert "alpha_eq_deg" in str(e.value)  # lists what exists
+    with pytest.raises(InputError, match="film.layers_m.5"):
+        apply_overrides(BASE, {"film.layers_m.5": 1.0})
     with pytest.raises(InputError, match="not a table"):
         apply_overrides(BASE, {"name.x": 1})
     assert apply_overrides(BASE, {"new.deep.key": 1}, strict=False)["new"]["deep"]["key"] == 1
@@ -70,23 +73,32 @@ def test_apply_overrides_by_dotted_path():
 
 def test_load_design_from_toml(tmp_path):
     p = tmp_path / "d.toml"
-    p.write_text('name = "t"\n[lobes]\nn = 280\nalpha_deg = 35.7\n')
+    p.write_text('name = "t"\nlobes = 280\n[pattern]\nalpha_eq_deg = 35.7\n')
     d = load_design(p)
-    assert d == {"name": "t", "lobes": {"n": 280, "alpha_deg": 35.7}}
+    assert d == {"name": "t", "lobes": 280, "pattern": {"alpha_eq_deg": 35.7}}
     bad = tmp_path / "bad.toml"
     bad.write_text("[lobes\nn = 1\n")
     with pytest.raises(InputError, match="bad.toml"):
         load_design(bad)
     with pytest.raises(InputError, match="nope.toml"):
         load_design(tmp_path / "nope.toml")
-    rows = run_sweep(p, {"lobes.alpha_deg": [35.7]}, ThreadPoolExecutor(1), farley_runner)
+    rows = run_sweep(p, {"pattern.alpha_eq_deg": [35.7]}, ThreadPoolExecutor(1), farley_runner)
     assert rows[0]["CF"] == pytest.approx(34.965, rel=1e-4)  # REFERENCE: Farley CF, n=280, 35.7°
 
 
+def test_sweep_of_a_bundled_design_file():
+    # nasa-b1 (200 lobes, CA 98.1°) and the same design at 55° and 1.8°: REFERENCE Calladine.
+    rows = run_sweep(DESIGN, {"pattern.alpha_eq_deg": [98.1, 55.0, 1.8]}, ThreadPoolExecutor(2),
+                     farley_runner)
+    got = [r["calladine"] for r in rows]
+    assert got == pytest.approx([767.0, 181.0, 0.035], rel=1e-2)
+    assert rows[0]["pattern.alpha_eq_deg"] == 98.1
+
+
 def test_sweep_default_process_pool_order_and_values():
-    grid = {"lobes.n": [200, 280], "lobes.alpha_deg": [55.0, 35.7]}
+    grid = {"lobes": [200, 280], "pattern.alpha_eq_deg": [55.0, 35.7]}
     rows = run_sweep(BASE, grid, runner=farley_runner, options={"extra": 0.0}, max_workers=2)
-    assert [(r["lobes.n"], r["lobes.alpha_deg"]) for r in rows] == [
+    assert [(r["lobes"], r["pattern.alpha_eq_deg"]) for r in rows] == [
         (200, 55.0), (200, 35.7), (280, 55.0), (280, 35.7)
     ]
     assert [r["point"] for r in rows] == [0, 1, 2, 3]
@@ -96,7 +108,7 @@ def test_sweep_default_process_pool_order_and_values():
 
 
 def test_sweep_errors_recorded_or_raised():
-    grid = [{"lobes.n": 280}, {"lobes.n": 200}]
+    grid = [{"lobes": 280}, {"lobes": 200}]
     rows = run_sweep(BASE, grid, ThreadPoolExecutor(2), failing_runner, errors="record")
     assert rows[0]["ok"] is True and "error" not in rows[0]
     assert rows[1]["error"] == "DivergedError: non-finite position at node 7"
@@ -110,7 +122,7 @@ def test_default_runner_is_resolved_lazily():
     if hasattr(cleft, "cleft_test"):
         pytest.skip("the native clefting test exists; covered by the real sweep test")
     with pytest.raises(CleftError, match="cleft_test is not available"):
-        run_sweep(BASE, {"lobes.n": [200]}, ThreadPoolExecutor(1))
+        run_sweep(BASE, {"lobes": [200]}, ThreadPoolExecutor(1))
 
 
 def test_sweep_on_dask_local_cluster():
@@ -131,9 +143,9 @@ def test_sweep_on_dask_local_cluster():
             n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
         ) as cluster, distributed.Client(cluster) as client:
             grid = [
-                {"lobes.n": 280, "lobes.alpha_deg": 35.7},
-                {"lobes.n": 200, "lobes.alpha_deg": 98.1},
-                {"lobes.n": 200, "lobes.alpha_deg": 1.8},
+                {"lobes": 280, "pattern.alpha_eq_deg": 35.7},
+                {"lobes": 200, "pattern.alpha_eq_deg": 98.1},
+                {"lobes": 200, "pattern.alpha_eq_deg": 1.8},
             ]
             df = run_sweep(BASE, grid, client, farley_runner, as_frame=True)
     finally:
@@ -145,4 +157,5 @@ def test_sweep_on_dask_local_cluster():
     assert (df["pid"] != os.getpid()).all()
     # Independent of the executor: the same as computing each point directly.
     for i, p in enumerate(grid):
-        assert df.loc[i, "CF"] == analysis.farley_cf(p["lobes.n"], p["lobes.alpha_deg"], degrees=True)
+        cf = analysis.farley_cf(p["lobes"], p["pattern.alpha_eq_deg"], degrees=True)
+        assert df.loc[i, "CF"] == cf
