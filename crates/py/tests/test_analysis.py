@@ -1,6 +1,7 @@
 """cleft.analysis against REFERENCE.md ("Geometry" criteria and "Dimensional analysis")."""
 
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -244,3 +245,30 @@ def test_round_published():
         an.round_published([13.748021, 13.696961, 0.729474, 0.417518, -2.317012, -1.171830]),
         REF_ROUNDED,
     )
+
+
+def test_plot_sensitivity_tornado(fit, tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = an.sensitivity(fit, base_variables(fit), rel=0.2)
+    fig = an.plot_sensitivity(rows)
+    ax = fig.axes[0]
+    assert ax.get_xscale() == "log"
+    assert "CF6" in ax.get_xlabel()
+    labels = [t.get_text() for t in ax.get_yticklabels()]
+    assert len(labels) == 9 and "gore width" in labels[0]  # largest spread on top
+    # Two bars per variable, spanning from the base CF6 to CF6 at −20 % and +20 %.
+    bars = [p for p in ax.patches]
+    assert len(bars) == 18
+    top = rows[0]
+    spans = sorted((b.get_x(), b.get_x() + b.get_width()) for b in bars[:2])
+    assert spans[0][0] == pytest.approx(min(top.cf6_minus, top.cf6_plus))
+    assert spans[1][1] == pytest.approx(max(top.cf6_minus, top.cf6_plus))
+    # The base and critical lines.
+    xs = sorted(ln.get_xdata()[0] for ln in ax.get_lines())
+    assert xs == pytest.approx(sorted([0.103, 0.8]))
+    fig.savefig(os.path.join(os.environ.get("CLEFT_PLOT_DIR", str(tmp_path)), "tornado.png"), dpi=80)
+    plt.close(fig)

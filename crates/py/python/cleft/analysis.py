@@ -603,14 +603,19 @@ def plot_sensitivity(rows: Sequence[SensitivityRow], *, ax: Any = None, critical
         )
     ax.set_xscale("log")
     ax.set_yticks(y, [_LABELS.get(r.variable, r.variable) for r in rows])
+    from matplotlib.patches import Patch
+
     ax.axvline(base, color="k", lw=1.0, label=f"base CF6 = {base:.3g}")
     ax.axvline(critical, color="k", ls="--", lw=1.0, label=f"critical CF6 = {critical:g}")
-    ax.barh([], [], color="tab:blue", label=f"variable × {1 - rel:g}")
-    ax.barh([], [], color="tab:red", label=f"variable × {1 + rel:g}")
+    handles, _ = ax.get_legend_handles_labels()
+    handles += [
+        Patch(color="tab:blue", label=f"variable × {1 - rel:g}"),
+        Patch(color="tab:red", label=f"variable × {1 + rel:g}"),
+    ]
     ax.set_xlabel("CF6 (% volume gain of the clefted equilibrium)")
     ax.set_title(f"Sensitivity of CF6 to ±{rel * 100:g} % in each design variable")
     lo = min(min(r.cf6_minus, r.cf6_plus) for r in rows)
     hi = max(max(r.cf6_minus, r.cf6_plus) for r in rows)
     ax.set_xlim(min(lo, critical) / 2.0, max(hi, critical) * 4.0)
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(handles=handles, loc="lower right", fontsize=8)
     return fig
