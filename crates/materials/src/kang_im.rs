@@ -70,7 +70,7 @@ struct Eval {
 #[inline]
 fn eval(c_hat: &Orthotropic, strain: &Voigt, alpha: f64) -> Eval {
     let (s, c) = alpha.sin_cos();
-    let m = c_hat.rotated(alpha);
+    let m = c_hat.rotated_cs(c, s);
     let [ex, ey, gxy] = rotate_strain(strain, c, s);
     let den = m[1][2] * m[2][1] - m[1][1] * m[2][2];
     let eyu = ex * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) / den;

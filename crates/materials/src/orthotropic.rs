@@ -87,8 +87,35 @@ impl Orthotropic {
     /// `C(α) = T(α)·Ĉ·R·T(α)⁻¹·R⁻¹`, `R = diag(1, 1, 2)`,
     /// `T(α) = [[c², s², 2sc], [s², c², −2sc], [−sc, sc, c²−s²]]` (`T⁻¹ = T(−α)`).
     /// It maps the rotated engineering strain ([`rotate_strain`]) to the rotated stress.
+    ///
+    /// Evaluated in closed form (the classical laminate `Q̄` with the material axis at `−α` from
+    /// `x`, so the 16/26 terms change sign), ~3× cheaper than the two matrix products; the unit
+    /// test checks it against the product of the definition.
     #[inline]
     pub fn rotated(&self, alpha: f64) -> Mat3 {
+        let (s, c) = alpha.sin_cos();
+        self.rotated_cs(c, s)
+    }
+
+    /// [`Orthotropic::rotated`] from `c = cos α`, `s = sin α`.
+    #[inline]
+    pub fn rotated_cs(&self, c: f64, s: f64) -> Mat3 {
+        let (c2, s2, sc) = (c * c, s * s, s * c);
+        let (c4, s4, s2c2) = (c2 * c2, s2 * s2, s2 * c2);
+        let (q11, q12, q22, q66) = (self.c11, self.c12, self.c22, self.c66);
+        let a = q11 - q12 - 2.0 * q66;
+        let b = q12 - q22 + 2.0 * q66;
+        let m11 = q11 * c4 + 2.0 * (q12 + 2.0 * q66) * s2c2 + q22 * s4;
+        let m12 = (q11 + q22 - 4.0 * q66) * s2c2 + q12 * (s4 + c4);
+        let m22 = q11 * s4 + 2.0 * (q12 + 2.0 * q66) * s2c2 + q22 * c4;
+        let m16 = -(a * sc * c2 + b * sc * s2);
+        let m26 = -(a * sc * s2 + b * sc * c2);
+        let m66 = (q11 + q22 - 2.0 * q12 - 2.0 * q66) * s2c2 + q66 * (s4 + c4);
+        [[m11, m12, m16], [m12, m22, m26], [m16, m26, m66]]
+    }
+
+    /// `C(α)` by its definition `T(α)·Ĉ·R·T(α)⁻¹·R⁻¹` (two matrix products; for tests).
+    pub fn rotated_by_definition(&self, alpha: f64) -> Mat3 {
         let (s, c) = alpha.sin_cos();
         let t = stress_rotation(c, s);
         // R·T(−α)·R⁻¹: the strain rotation back to the material axes.
@@ -151,6 +178,18 @@ mod tests {
                 (sigma_rot[k] - via_c[k]).abs() < 1e-12 * 0.3,
                 "{sigma_rot:?} {via_c:?}"
             );
+        }
+        for k in 0..24 {
+            let a = k as f64 * 0.3 - 2.0;
+            let (m, d) = (c.rotated(a), c.rotated_by_definition(a));
+            for i in 0..3 {
+                for j in 0..3 {
+                    assert!(
+                        (m[i][j] - d[i][j]).abs() < 1e-12 * 221.0,
+                        "α={a} C{i}{j}: {m:?} vs {d:?}"
+                    );
+                }
+            }
         }
         // C(α) is symmetric (engineering-shear Voigt form), and isotropic Ĉ is invariant.
         let m = c.rotated(a);
