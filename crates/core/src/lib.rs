@@ -6,3 +6,26 @@ pub use cleft_contact as contact;
 pub use cleft_geometry as geometry;
 pub use cleft_materials as materials;
 pub use cleft_record as record;
+
+pub mod amplitude;
+pub mod constraint;
+pub mod element;
+pub mod error;
+pub mod external;
+pub mod model;
+pub mod observer;
+pub mod procedure;
+pub mod rigid;
+pub mod solver;
+pub mod state;
+
+pub use amplitude::{Amplitude, smooth_step};
+pub use constraint::{Constraints, DofConstraint, DofMotion, PlaneConstraint};
+pub use error::{CoreError, Result};
+pub use external::{ExternalLoad, Gravity, LoadContext};
+pub use model::{FilmSection, Model, ModelBuilder, Tendon};
+pub use observer::{Frame, NoObserver, Observer, Observers, StepInfo};
+pub use procedure::step::{ExplicitSettings, Method, RelaxSettings, Relaxation, Step};
+pub use rigid::{AxisMotion, BodyConstraint, BodyLoad, BodyState, RigidBody};
+pub use solver::{Energies, Fields, Simulation, StepReport};
+pub use state::State;

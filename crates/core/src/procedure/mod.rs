@@ -1,0 +1,4 @@
+//! Procedures (PROCEDURES.md): sequences of [`step::Step`]s on a [`crate::Simulation`].
+
+pub mod shear;
+pub mod step;

@@ -1,0 +1,1 @@
+//! The membrane shear test (PROCEDURES.md §1). (in progress)

@@ -1,0 +1,220 @@
+//! Deterministic parallel force assembly.
+//!
+//! Elements are evaluated in parallel into per-element buffers (`par_chunks_mut` over fixed-size
+//! chunks, each chunk also writing its energy partial sums into a preallocated slot); then each
+//! node sums its incident element contributions in the fixed order of
+//! [`crate::model::NodeIncidence`] (parallel over node chunks). No element writes into a shared
+//! node array, so the result is the same bits for any thread count, and nothing is allocated.
+
+use rayon::prelude::*;
+
+use crate::element::{BarOut, FilmOut, bar_kernel, film_kernel};
+use crate::external::LoadContext;
+use crate::model::Model;
+use crate::rigid::BodyLoad;
+use crate::solver::{Fields, LoadEntry, Workspace};
+use crate::state::State;
+
+/// Elements per parallel chunk (fixed, so the energy partial sums do not depend on the threads).
+pub const ELEMENT_CHUNK: usize = 256;
+/// Nodes per parallel chunk.
+pub const NODE_CHUNK: usize = 512;
+
+/// Energy sums of one internal-force evaluation.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct InternalSums {
+    /// Film strain energy, J.
+    pub film: f64,
+    /// Bar strain energy, J.
+    pub bar: f64,
+    /// Viscous dissipation rate, W.
+    pub viscous_power: f64,
+}
+
+/// Evaluate every element and gather the internal forces into `fields.f_int`. With
+/// `viscous = true` the bulk viscosity uses `state.v` and the per-triangle coefficients in
+/// `ws.viscosity` (and `ws.b1` for bars).
+pub fn internal_forces(
+    model: &Model,
+    state: &State,
+    fields: &mut Fields,
+    ws: &mut Workspace,
+    viscous: bool,
+) -> InternalSums {
+    let tri = &model.triangles;
+    let x = &state.x;
+    let v = &state.v;
+    let time = state.time;
+    let hist = &state.history;
+    let visc = &ws.viscosity;
+    fields
+        .tri
+        .par_chunks_mut(ELEMENT_CHUNK)
+        .zip(ws.tri_partial.par_iter_mut())
+        .enumerate()
+        .for_each(|(ci, (chunk, part))| {
+            let base = ci * ELEMENT_CHUNK;
+            let mut eu = 0.0;
+            let mut ep = 0.0;
+            for (k, out) in chunk.iter_mut().enumerate() {
+                let e = base + k;
+                let n = tri.nodes[e];
+                let xs = [x[n[0] as usize], x[n[1] as usize], x[n[2] as usize]];
+                let (vs, c) = if viscous {
+                    (
+                        [v[n[0] as usize], v[n[1] as usize], v[n[2] as usize]],
+                        visc[e],
+                    )
+                } else {
+                    ([[0.0; 3]; 3], 0.0)
+                };
+                let sec = &model.films[tri.section[e] as usize];
+                *out = film_kernel(
+                    &xs,
+                    &vs,
+                    &tri.dm_inv[e],
+                    &tri.grad[e],
+                    tri.area0[e],
+                    sec,
+                    time,
+                    &hist[e],
+                    c,
+                );
+                eu += out.energy;
+                ep += out.viscous_power;
+            }
+            *part = [eu, ep];
+        });
+    let bars = &model.bars;
+    let b1 = if viscous { ws.b1 } else { 0.0 };
+    fields
+        .bar
+        .par_chunks_mut(ELEMENT_CHUNK)
+        .zip(ws.bar_partial.par_iter_mut())
+        .enumerate()
+        .for_each(|(ci, (chunk, part))| {
+            let base = ci * ELEMENT_CHUNK;
+            let mut eu = 0.0;
+            let mut ep = 0.0;
+            for (k, out) in chunk.iter_mut().enumerate() {
+                let e = base + k;
+                let [a, b] = bars.nodes[e];
+                let (a, b) = (a as usize, b as usize);
+                *out = bar_kernel(
+                    &x[a],
+                    &x[b],
+                    &v[a],
+                    &v[b],
+                    bars.l0[e],
+                    &model.tendons[bars.tendon[e] as usize],
+                    b1,
+                );
+                eu += out.energy;
+                ep += out.viscous_power;
+            }
+            *part = [eu, ep];
+        });
+    gather(model, &fields.tri, &fields.bar, &mut fields.f_int);
+    let mut s = InternalSums::default();
+    for p in &ws.tri_partial {
+        s.film += p[0];
+        s.viscous_power += p[1];
+    }
+    for p in &ws.bar_partial {
+        s.bar += p[0];
+        s.viscous_power += p[1];
+    }
+    s
+}
+
+fn gather(model: &Model, tri: &[FilmOut], bar: &[BarOut], f: &mut [[f64; 3]]) {
+    let inc = &model.incidence;
+    f.par_chunks_mut(NODE_CHUNK)
+        .enumerate()
+        .for_each(|(ci, chunk)| {
+            let base = ci * NODE_CHUNK;
+            for (k, fi) in chunk.iter_mut().enumerate() {
+                let mut s = [0.0; 3];
+                for e in inc.of(base + k) {
+                    let src = if e.kind == 0 {
+                        &tri[e.element as usize].f[e.local as usize]
+                    } else {
+                        &bar[e.element as usize].f[e.local as usize]
+                    };
+                    s[0] += src[0];
+                    s[1] += src[1];
+                    s[2] += src[2];
+                }
+                *fi = s;
+            }
+        });
+}
+
+/// For load implementers: add per-triangle corner forces `per_tri[e][a]` into the nodal array
+/// `f` in the model's fixed incidence order (parallel over nodes, deterministic).
+pub fn gather_triangle_forces(model: &Model, per_tri: &[[[f64; 3]; 3]], f: &mut [[f64; 3]]) {
+    let inc = &model.incidence;
+    f.par_chunks_mut(NODE_CHUNK)
+        .enumerate()
+        .for_each(|(ci, chunk)| {
+            let base = ci * NODE_CHUNK;
+            for (k, fi) in chunk.iter_mut().enumerate() {
+                for e in inc.of(base + k) {
+                    if e.kind == 0 {
+                        let src = &per_tri[e.element as usize][e.local as usize];
+                        fi[0] += src[0];
+                        fi[1] += src[1];
+                        fi[2] += src[2];
+                    }
+                }
+            }
+        });
+}
+
+/// Evaluate the external loads at `state.time` into `fields.f_ext` and `body`. Returns the squared
+/// norm of the applied part (loads with `is_applied_load()`), nodal and body forces.
+pub fn external_forces(
+    model: &Model,
+    state: &State,
+    loads: &mut [LoadEntry],
+    fields: &mut Fields,
+    body: &mut [BodyLoad],
+) -> f64 {
+    fields.f_ext.par_iter_mut().for_each(|f| *f = [0.0; 3]);
+    body.iter_mut().for_each(|b| *b = BodyLoad::default());
+    let mut applied2 = 0.0;
+    for pass in 0..2 {
+        for entry in loads.iter_mut() {
+            if !entry.active || entry.load.is_applied_load() != (pass == 0) {
+                continue;
+            }
+            let ctx = LoadContext {
+                model,
+                time: state.time,
+                factor: entry.amplitude.value(state.time),
+                bodies: &state.bodies,
+            };
+            entry
+                .load
+                .add_forces(&ctx, &state.x, &mut fields.f_ext, body);
+        }
+        if pass == 0 {
+            applied2 = norm2(&fields.f_ext)
+                + body
+                    .iter()
+                    .map(|b| b.force.iter().map(|f| f * f).sum::<f64>())
+                    .sum::<f64>();
+        }
+    }
+    applied2
+}
+
+/// Squared Euclidean norm of a nodal vector field, summed in index order (deterministic; a
+/// serial pass costs ~1 ns per node, far below one force evaluation).
+pub fn norm2(f: &[[f64; 3]]) -> f64 {
+    let mut s = 0.0;
+    for v in f {
+        s += v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    }
+    s
+}

@@ -1,0 +1,361 @@
+//! The simulation: a model, its state, constraints and loads, and the two solution methods
+//! (explicit central differences, quasi-static relaxation) behind one `run_step`.
+//!
+//! ```text
+//! let mut sim = Simulation::new(model);
+//! sim.constraints.fix_all(&bottom, &sim.state);
+//! let a = sim.constraints.add_amplitude(Amplitude::SmoothStep { t0: 0.0, t1: 1.0, a0: 0.0, a1: 1.0 });
+//! sim.constraints.prescribe(&top, 0, 3e-3, a, &sim.state);
+//! sim.add_load(Box::new(Gravity::default()), Amplitude::Constant(1.0));
+//! let report = sim.run_step(&Step::quasi_static("ramp", 1.0, RelaxSettings::default()), &mut NoObserver)?;
+//! ```
+
+pub mod assembly;
+pub mod explicit;
+pub mod relax;
+pub mod stable;
+
+use serde::Serialize;
+
+use crate::amplitude::Amplitude;
+use crate::constraint::Constraints;
+use crate::element::{BarOut, ElementStress, FilmOut, element_stress};
+use crate::error::Result;
+use crate::external::ExternalLoad;
+use crate::materials::{FilmState, Voigt};
+use crate::model::{Model, NO_BODY};
+use crate::observer::Observer;
+use crate::procedure::step::{Method, Step};
+use crate::rigid::BodyLoad;
+use crate::state::State;
+
+/// A load attached to a simulation.
+pub struct LoadEntry {
+    /// The load.
+    pub load: Box<dyn ExternalLoad>,
+    /// Its factor over time.
+    pub amplitude: Amplitude,
+    /// Switched on?
+    pub active: bool,
+}
+
+impl std::fmt::Debug for LoadEntry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LoadEntry")
+            .field("load", &self.load.name())
+            .field("amplitude", &self.amplitude)
+            .field("active", &self.active)
+            .finish()
+    }
+}
+
+/// Per-element results and nodal force fields of the last force evaluation.
+#[derive(Clone, Debug, Default)]
+pub struct Fields {
+    /// Film triangle results (forces, PK2 stress, strain, energy, state, angle).
+    pub tri: Vec<FilmOut>,
+    /// Bar results.
+    pub bar: Vec<BarOut>,
+    /// Internal nodal forces, N.
+    pub f_int: Vec<[f64; 3]>,
+    /// External nodal forces (all loads, incl. contact), N.
+    pub f_ext: Vec<[f64; 3]>,
+    /// Reactions at constrained dofs (the force the constraint applies), N.
+    pub reaction: Vec<[f64; 3]>,
+    /// Loads on the rigid bodies (external, without tied-node forces).
+    pub body_load: Vec<BodyLoad>,
+}
+
+impl Fields {
+    fn new(model: &Model) -> Self {
+        let n = model.n_nodes();
+        Fields {
+            tri: vec![FilmOut::default(); model.n_triangles()],
+            bar: vec![BarOut::default(); model.n_bars()],
+            f_int: vec![[0.0; 3]; n],
+            f_ext: vec![[0.0; 3]; n],
+            reaction: vec![[0.0; 3]; n],
+            body_load: vec![BodyLoad::default(); model.bodies.len()],
+        }
+    }
+}
+
+/// Energies (PHYSICS.md §9), J.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Energies {
+    /// Kinetic energy (physical, or with the mass scaling of the step). Zero at a converged
+    /// quasi-static state.
+    pub kinetic: f64,
+    /// Film strain energy.
+    pub strain_film: f64,
+    /// Tendon strain energy.
+    pub strain_bar: f64,
+    /// Viscous dissipation accumulated since the simulation started (explicit steps).
+    pub viscous: f64,
+    /// Work of the external loads and of the prescribed motions accumulated since the start
+    /// (explicit steps).
+    pub external_work: f64,
+    /// Sum of the potentials of the conservative loads (`None` contributions skipped).
+    pub load_potential: f64,
+    /// `kinetic + strain + viscous − external_work`: constant in an exact explicit integration.
+    pub balance: f64,
+}
+
+impl Energies {
+    /// Film + tendon strain energy.
+    pub fn strain(&self) -> f64 {
+        self.strain_film + self.strain_bar
+    }
+}
+
+/// The outcome of one step.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct StepReport {
+    /// Step name.
+    pub name: String,
+    /// "explicit" or "quasi-static".
+    pub method: &'static str,
+    /// Quasi-static: every increment reached its tolerance. Explicit: finished its time.
+    pub converged: bool,
+    /// Stopped by an observer.
+    pub interrupted: bool,
+    /// Time steps (explicit) or relaxation iterations summed over increments (quasi-static).
+    pub iterations: u64,
+    /// Iterations of each load increment (quasi-static).
+    pub increment_iterations: Vec<u64>,
+    /// Analysis time at start and end, s.
+    pub t_start: f64,
+    /// Analysis time at the end, s.
+    pub t_end: f64,
+    /// Explicit time step used, s.
+    pub dt: Option<f64>,
+    /// Final relative out-of-balance force (quasi-static).
+    pub residual: Option<f64>,
+    /// Energies at the end.
+    pub energies: Energies,
+    /// Largest |balance − balance at step start| during the step relative to the largest of
+    /// the strain, kinetic and work terms (explicit).
+    pub energy_balance_error: Option<f64>,
+    /// Film state changes counted over the last check interval (quasi-static; chatter
+    /// diagnostic: a relaxation that stalls with elements flipping taut ↔ wrinkled shows it).
+    pub state_flips: u64,
+    /// Wall time, s.
+    pub wall_s: f64,
+}
+
+/// Scratch buffers of the solver (apart from the State; nothing here is physical state).
+#[derive(Clone, Debug, Default)]
+pub struct Workspace {
+    pub(crate) tri_partial: Vec<[f64; 2]>,
+    pub(crate) bar_partial: Vec<[f64; 2]>,
+    pub(crate) node_partial: Vec<[f64; 4]>,
+    /// Per-triangle bulk-viscosity coefficient `b1·ρ·c_d·L_e` (Pa·s) of the current step.
+    pub(crate) viscosity: Vec<f64>,
+    pub(crate) b1: f64,
+    /// Nodal masses of the current step (scaled physical, or fictitious).
+    pub(crate) mass: Vec<f64>,
+    /// Per-node flags: bits 0–2 constrained axes, bit 3 on a plane, bit 4 tied to a body.
+    pub(crate) mask: Vec<u8>,
+    /// Nodes with any of the mask bits 0–3 set.
+    pub(crate) masked: Vec<u32>,
+    pub(crate) resid: Vec<[f64; 3]>,
+    pub(crate) v_old: Vec<[f64; 3]>,
+    pub(crate) rows: Vec<[f64; 3]>,
+    pub(crate) gersh: Vec<f64>,
+    pub(crate) stress_tmp: Vec<Voigt>,
+    pub(crate) axial_tmp: Vec<f64>,
+    pub(crate) prev_state: Vec<FilmState>,
+}
+
+impl Workspace {
+    fn new(model: &Model) -> Self {
+        let n = model.n_nodes();
+        let ch = assembly::ELEMENT_CHUNK;
+        Workspace {
+            tri_partial: vec![[0.0; 2]; model.n_triangles().div_ceil(ch)],
+            bar_partial: vec![[0.0; 2]; model.n_bars().div_ceil(ch)],
+            node_partial: vec![[0.0; 4]; n.div_ceil(assembly::NODE_CHUNK)],
+            viscosity: vec![0.0; model.n_triangles()],
+            b1: 0.0,
+            mass: model.node_mass.clone(),
+            mask: vec![0; n],
+            masked: Vec::new(),
+            resid: vec![[0.0; 3]; n],
+            v_old: vec![[0.0; 3]; n],
+            rows: vec![[0.0; 3]; n],
+            gersh: vec![0.0; n],
+            stress_tmp: vec![[0.0; 3]; model.n_triangles()],
+            axial_tmp: vec![0.0; model.n_bars()],
+            prev_state: vec![FilmState::Taut; model.n_triangles()],
+        }
+    }
+}
+
+/// A model with its state, constraints and loads.
+pub struct Simulation {
+    /// The static model.
+    pub model: Model,
+    /// The evolving state.
+    pub state: State,
+    /// Constraints (change them between steps).
+    pub constraints: Constraints,
+    /// External loads.
+    pub loads: Vec<LoadEntry>,
+    /// Results of the last force evaluation.
+    pub fields: Fields,
+    /// Energies after the last step.
+    pub energies: Energies,
+    pub(crate) ws: Workspace,
+    pub(crate) steps_run: usize,
+}
+
+impl std::fmt::Debug for Simulation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Simulation")
+            .field("nodes", &self.model.n_nodes())
+            .field("triangles", &self.model.n_triangles())
+            .field("bars", &self.model.n_bars())
+            .field("time", &self.state.time)
+            .field("loads", &self.loads)
+            .finish()
+    }
+}
+
+impl Simulation {
+    /// A simulation at the model's initial state, unconstrained, without loads.
+    pub fn new(model: Model) -> Self {
+        let state = State::new(&model);
+        let constraints = Constraints::new(&model);
+        let fields = Fields::new(&model);
+        let ws = Workspace::new(&model);
+        Simulation {
+            model,
+            state,
+            constraints,
+            loads: Vec::new(),
+            fields,
+            energies: Energies::default(),
+            ws,
+            steps_run: 0,
+        }
+    }
+
+    /// Attach a load; returns its index in `loads` (switch it with `loads[i].active`).
+    pub fn add_load(&mut self, load: Box<dyn ExternalLoad>, amplitude: Amplitude) -> usize {
+        self.loads.push(LoadEntry {
+            load,
+            amplitude,
+            active: true,
+        });
+        self.loads.len() - 1
+    }
+
+    /// Run one step; see [`Step`]. A quasi-static step that misses its tolerance returns
+    /// [`crate::CoreError::NotConverged`] (the state stays where the relaxation stopped); an
+    /// interrupted one returns [`crate::CoreError::Interrupted`].
+    pub fn run_step(&mut self, step: &Step, observer: &mut dyn Observer) -> Result<StepReport> {
+        self.constraints.validate(&self.model)?;
+        if step.begin_increment {
+            self.state.begin_increment(&self.model);
+        }
+        if step.start_at_rest {
+            self.state.stop();
+        }
+        let index = self.steps_run;
+        self.steps_run += 1;
+        match &step.method {
+            Method::Explicit(s) => explicit::run(self, step, s, observer, index),
+            Method::QuasiStatic(s) => relax::run(self, step, s, observer, index),
+        }
+    }
+
+    /// Evaluate forces, stresses and energies at the current state without moving (no
+    /// viscosity); fills [`Simulation::fields`].
+    pub fn evaluate(&mut self) -> Energies {
+        let sums = assembly::internal_forces(
+            &self.model,
+            &self.state,
+            &mut self.fields,
+            &mut self.ws,
+            false,
+        );
+        let mut body = std::mem::take(&mut self.fields.body_load);
+        assembly::external_forces(
+            &self.model,
+            &self.state,
+            &mut self.loads,
+            &mut self.fields,
+            &mut body,
+        );
+        self.fields.body_load = body;
+        self.energies.strain_film = sums.film;
+        self.energies.strain_bar = sums.bar;
+        self.energies.load_potential = self.load_potential();
+        self.energies
+    }
+
+    /// Sum of the potentials of the conservative active loads at the current state.
+    pub fn load_potential(&self) -> f64 {
+        let mut p = 0.0;
+        for e in &self.loads {
+            if e.active {
+                let ctx = crate::external::LoadContext {
+                    model: &self.model,
+                    time: self.state.time,
+                    factor: e.amplitude.value(self.state.time),
+                    bodies: &self.state.bodies,
+                };
+                p += e.load.potential(&ctx, &self.state.x).unwrap_or(0.0);
+            }
+        }
+        p
+    }
+
+    /// Stress measures of every film triangle at the last force evaluation.
+    pub fn element_stresses(&self) -> Vec<ElementStress> {
+        (0..self.model.n_triangles())
+            .map(|e| {
+                let o = &self.fields.tri[e];
+                element_stress(&self.model, &self.state.x, e, o.stress, o.state, o.angle)
+            })
+            .collect()
+    }
+
+    /// Resultant internal force on a set of nodes (e.g. the shear force on a loaded edge: the
+    /// force the film exerts back on the edge is minus this), N.
+    pub fn internal_resultant(&self, nodes: &[u32]) -> [f64; 3] {
+        let mut s = [0.0; 3];
+        for &a in nodes {
+            for k in 0..3 {
+                s[k] += self.fields.f_int[a as usize][k];
+            }
+        }
+        s
+    }
+
+    /// Number of film triangles in each state `[taut, wrinkled, slack]`.
+    pub fn state_counts(&self) -> [usize; 3] {
+        let mut c = [0; 3];
+        for o in &self.fields.tri {
+            c[o.state as usize] += 1;
+        }
+        c
+    }
+
+    /// Workspace flags (used by the method implementations).
+    pub(crate) fn compile_masks(&mut self) {
+        let model = &self.model;
+        let ws = &mut self.ws;
+        let m = self.constraints.dof_mask(model);
+        ws.mask.copy_from_slice(&m);
+        ws.masked.clear();
+        for (a, f) in ws.mask.iter_mut().enumerate() {
+            if *f != 0 {
+                ws.masked.push(a as u32);
+            }
+            if model.node_body[a] != NO_BODY {
+                *f |= 16;
+            }
+        }
+    }
+}

@@ -1,0 +1,781 @@
+//! Quasi-static relaxation (PROCEDURES.md §0): dynamic relaxation with fictitious masses and
+//! kinetic damping, or FIRE on the same masses.
+//!
+//! Fictitious masses: one isotropic mass per node, `m_i = mass_factor·R_i` (Δt = 1), with `R_i` the
+//! largest Gershgorin row sum of the node's rows of the tangent stiffness (element/stiffness.rs).
+//! Kinetic damping: `v += r/m`, `x += v`; when the kinetic energy drops (a peak was passed between
+//! `t − ½` and `t + ½`) the positions go back to the peak, `x −= ½·v_{t−½}`, and all velocities are
+//! zeroed. Convergence: `‖r_free‖ ≤ tol·‖f_ref‖` with `f_ref` the applied loads and the reactions
+//! of the constrained dofs, and `KE ≤ kinetic_fraction·U`.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::element::stiffness::gershgorin_rows;
+use crate::error::{CoreError, Result};
+use crate::observer::{Frame, Observer, StepInfo};
+use crate::procedure::step::{RelaxSettings, Relaxation, Step};
+use crate::rigid::{AxisMotion, BodyState, body_mass, gather_tied_forces, place_tied_nodes};
+use crate::solver::assembly::{NODE_CHUNK, external_forces, internal_forces};
+use crate::solver::{Simulation, StepReport};
+
+/// FIRE parameters (Bitzek et al., PRL 97, 170201, 2006), their published defaults.
+const FIRE_N_MIN: u64 = 5;
+const FIRE_F_INC: f64 = 1.1;
+const FIRE_F_DEC: f64 = 0.5;
+const FIRE_ALPHA0: f64 = 0.1;
+const FIRE_F_ALPHA: f64 = 0.99;
+const FIRE_DT_MAX: f64 = 1.0;
+
+fn update_masses(sim: &mut Simulation, factor: f64) {
+    let Simulation {
+        model,
+        state,
+        fields,
+        ws,
+        ..
+    } = sim;
+    for (s, o) in ws.stress_tmp.iter_mut().zip(&fields.tri) {
+        *s = o.stress;
+    }
+    for (s, o) in ws.axial_tmp.iter_mut().zip(&fields.bar) {
+        *s = o.axial;
+    }
+    gershgorin_rows(
+        model,
+        &state.x,
+        &ws.stress_tmp,
+        &ws.axial_tmp,
+        &mut ws.rows,
+        &mut ws.gersh,
+    );
+    let mut rmax: f64 = 0.0;
+    for &r in &ws.gersh {
+        rmax = rmax.max(r);
+    }
+    for (m, &r) in ws.mass.iter_mut().zip(&ws.gersh) {
+        // a node without stiffness never moves (zero force); keep its mass finite
+        *m = factor * r.max(1e-12 * rmax).max(1e-300);
+    }
+}
+
+/// Put constrained dofs on their targets at time `t`, project plane nodes, move prescribed body
+/// axes, and place tied nodes.
+fn impose(sim: &mut Simulation, t: f64, t_prev: f64) {
+    let Simulation {
+        model,
+        state,
+        constraints,
+        ..
+    } = sim;
+    for p in &constraints.planes {
+        for &a in &p.nodes {
+            let x = &mut state.x[a as usize];
+            let n = p.normal;
+            let dist = x[0] * n[0] + x[1] * n[1] + x[2] * n[2] - p.offset;
+            for d in 0..3 {
+                x[d] -= dist * n[d];
+            }
+        }
+    }
+    for c in &constraints.dofs {
+        state.x[c.node as usize][c.axis as usize] = constraints.target(c, t);
+    }
+    for (b, def) in model.bodies.iter().enumerate() {
+        let bs = &mut state.bodies[b];
+        let con = &constraints.bodies[b];
+        let mut w = nalgebra::Vector3::zeros();
+        for k in 0..3 {
+            if let AxisMotion::Prescribed {
+                base,
+                magnitude,
+                amplitude,
+            } = &con.translation[k]
+            {
+                bs.position[k] = base + magnitude * amplitude.value(t);
+            }
+            if let AxisMotion::Prescribed {
+                magnitude,
+                amplitude,
+                ..
+            } = &con.rotation[k]
+            {
+                w[k] = magnitude * (amplitude.value(t) - amplitude.value(t_prev));
+            }
+        }
+        if w.norm() > 0.0 {
+            rotate(bs, &w);
+        }
+        bs.velocity = [0.0; 3];
+        bs.angular_velocity = [0.0; 3];
+        place_tied_nodes(def, bs, &model.x0, &mut state.x, &mut state.v);
+    }
+}
+
+fn rotate(bs: &mut BodyState, w: &nalgebra::Vector3<f64>) {
+    let r = nalgebra::Rotation3::new(*w).matrix() * bs.rotation_matrix();
+    for i in 0..3 {
+        for j in 0..3 {
+            bs.rotation[i][j] = r[(i, j)];
+        }
+    }
+}
+
+struct IterSums {
+    r2: f64,
+    reac2: f64,
+    applied2: f64,
+    strain: f64,
+}
+
+/// Forces at the current state → residual in `ws.resid` (zero at constrained dofs, plane
+/// normals and tied nodes), reactions in `fields.reaction`, body residual force/torque in
+/// `body_r`. Returns the norms.
+fn residual(sim: &mut Simulation, body_r: &mut [([f64; 3], [f64; 3])]) -> IterSums {
+    let Simulation {
+        model,
+        state,
+        constraints,
+        loads,
+        fields,
+        ws,
+        ..
+    } = sim;
+    let sums = internal_forces(model, state, fields, ws, false);
+    let mut body_ext = std::mem::take(&mut fields.body_load);
+    let applied2 = external_forces(model, state, loads, fields, &mut body_ext);
+    let mask = &ws.mask;
+    let f_int = &fields.f_int;
+    let f_ext = &fields.f_ext;
+    ws.resid
+        .par_chunks_mut(NODE_CHUNK)
+        .zip(ws.node_partial.par_iter_mut())
+        .enumerate()
+        .for_each(|(ci, (rc, part))| {
+            let base = ci * NODE_CHUNK;
+            let mut r2 = 0.0;
+            for k in 0..rc.len() {
+                let a = base + k;
+                let r = [
+                    f_ext[a][0] - f_int[a][0],
+                    f_ext[a][1] - f_int[a][1],
+                    f_ext[a][2] - f_int[a][2],
+                ];
+                if mask[a] == 0 {
+                    r2 += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+                }
+                rc[k] = r;
+            }
+            *part = [r2, 0.0, 0.0, 0.0];
+        });
+    let mut r2: f64 = ws.node_partial.iter().map(|p| p[0]).sum();
+    let mut reac2 = 0.0;
+    for &a in &ws.masked {
+        fields.reaction[a as usize] = [0.0; 3];
+    }
+    for p in &constraints.planes {
+        let n = p.normal;
+        for &a in &p.nodes {
+            let r = &mut ws.resid[a as usize];
+            let rn = r[0] * n[0] + r[1] * n[1] + r[2] * n[2];
+            for d in 0..3 {
+                r[d] -= rn * n[d];
+                fields.reaction[a as usize][d] -= rn * n[d];
+            }
+        }
+    }
+    for c in &constraints.dofs {
+        let a = c.node as usize;
+        let d = c.axis as usize;
+        fields.reaction[a][d] = -ws.resid[a][d];
+        ws.resid[a][d] = 0.0;
+    }
+    for &a in &ws.masked {
+        let a = a as usize;
+        let r = ws.resid[a];
+        r2 += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+        let q = fields.reaction[a];
+        reac2 += q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+    }
+    for (b, def) in model.bodies.iter().enumerate() {
+        let bs = &state.bodies[b];
+        let g = gather_tied_forces(def, bs, &state.x, &ws.resid);
+        let mut f = [
+            g.force[0] + body_ext[b].force[0],
+            g.force[1] + body_ext[b].force[1],
+            g.force[2] + body_ext[b].force[2],
+        ];
+        let mut t = [
+            g.torque[0] + body_ext[b].torque[0],
+            g.torque[1] + body_ext[b].torque[1],
+            g.torque[2] + body_ext[b].torque[2],
+        ];
+        let con = &constraints.bodies[b];
+        for k in 0..3 {
+            if !matches!(con.translation[k], AxisMotion::Free) {
+                reac2 += f[k] * f[k];
+                f[k] = 0.0;
+            }
+            if !matches!(con.rotation[k], AxisMotion::Free) {
+                t[k] = 0.0;
+            }
+        }
+        r2 += f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+        for &a in &def.tied_nodes {
+            ws.resid[a as usize] = [0.0; 3];
+        }
+        body_r[b] = (f, t);
+    }
+    fields.body_load = body_ext;
+    IterSums {
+        r2,
+        reac2,
+        applied2,
+        strain: sums.film + sums.bar,
+    }
+}
+
+pub(crate) fn run(
+    sim: &mut Simulation,
+    step: &Step,
+    set: &RelaxSettings,
+    obs: &mut dyn Observer,
+    index: usize,
+) -> Result<StepReport> {
+    let wall = Instant::now();
+    if !(step.duration >= 0.0)
+        || set.increments == 0
+        || !(set.tolerance > 0.0)
+        || !(set.mass_factor > 0.0)
+    {
+        return Err(CoreError::BadParameter {
+            field: format!(
+                "step '{}': duration / increments / tolerance / mass_factor",
+                step.name
+            ),
+            value: step.duration,
+            reason: "need duration ≥ 0, increments ≥ 1, tolerance > 0, mass_factor > 0",
+        });
+    }
+    sim.compile_masks();
+    let t0 = sim.state.time;
+    let t_end = t0 + step.duration;
+    let total_cap = set.max_iterations * set.increments as u64;
+    obs.on_step_start(&StepInfo {
+        index,
+        name: &step.name,
+        method: "quasi-static",
+        t_start: t0,
+        t_end,
+        expected_iterations: total_cap,
+    });
+    let nb = sim.model.bodies.len();
+    let mut body_r = vec![([0.0; 3], [0.0; 3]); nb];
+    let mut body_v = vec![([0.0; 3], [0.0; 3]); nb];
+    let mut total_iter = 0u64;
+    let mut inc_iters = Vec::with_capacity(set.increments);
+    let mut rel = f64::INFINITY;
+    let mut flips = 0u64;
+    let mut t_prev = t0;
+    for inc in 1..=set.increments {
+        let t = t0 + step.duration * inc as f64 / set.increments as f64;
+        sim.state.time = t;
+        impose(sim, t, t_prev);
+        t_prev = t;
+        sim.state.stop();
+        body_v.iter_mut().for_each(|b| *b = ([0.0; 3], [0.0; 3]));
+        let Simulation {
+            model,
+            state,
+            fields,
+            ws,
+            ..
+        } = sim;
+        internal_forces(model, state, fields, ws, false);
+        update_masses(sim, set.mass_factor);
+        for (p, o) in sim.ws.prev_state.iter_mut().zip(&sim.fields.tri) {
+            *p = o.state;
+        }
+        let mut ke_prev = 0.0;
+        let mut it = 0u64;
+        let mut since_mass = 0u64;
+        // FIRE state
+        let mut fire_dt = 0.1 * FIRE_DT_MAX;
+        let mut fire_alpha = FIRE_ALPHA0;
+        let mut fire_np = 0u64;
+        loop {
+            let s = residual(sim, &mut body_r);
+            let fref2 = s.applied2 + s.reac2;
+            rel = if fref2 > 0.0 {
+                (s.r2 / fref2).sqrt()
+            } else if s.r2 > 0.0 {
+                f64::INFINITY
+            } else {
+                0.0
+            };
+            if it % 100 == 0 {
+                flips = 0;
+                for (p, o) in sim.ws.prev_state.iter_mut().zip(&sim.fields.tri) {
+                    if *p != o.state {
+                        flips += 1;
+                    }
+                    *p = o.state;
+                }
+            }
+            // kinetic energy of the current velocities (fictitious masses)
+            let ke_now = kinetic(sim, &body_v);
+            if rel <= set.tolerance && ke_now <= set.kinetic_fraction * s.strain.abs().max(1e-300) {
+                break;
+            }
+            if !rel.is_finite() && fref2 > 0.0 {
+                return Err(CoreError::Diverged {
+                    step: step.name.clone(),
+                    time: t,
+                    iteration: it,
+                });
+            }
+            if it >= set.max_iterations {
+                let report = make_report(
+                    sim,
+                    step,
+                    t0,
+                    total_iter + it,
+                    inc_iters.clone(),
+                    Some(rel),
+                    flips,
+                    wall,
+                    false,
+                );
+                obs.on_step_end(&report);
+                return Err(CoreError::NotConverged {
+                    step: step.name.clone(),
+                    residual: rel,
+                    tolerance: set.tolerance,
+                    iterations: total_iter + it,
+                    increment: inc,
+                    report: Box::new(report),
+                });
+            }
+            if it % set.frame_every == 0 && it > 0 {
+                frame(
+                    sim,
+                    obs,
+                    index,
+                    step,
+                    total_iter + it,
+                    (inc as f64 - 1.0) / set.increments as f64,
+                    rel,
+                );
+            }
+            if it % 200 == 0 {
+                obs.on_progress(
+                    total_iter + it,
+                    (inc as f64 - 1.0 + (it as f64 / set.max_iterations as f64).min(0.99))
+                        / set.increments as f64,
+                    Some(rel),
+                );
+                if obs.should_stop() {
+                    let report = make_report(
+                        sim,
+                        step,
+                        t0,
+                        total_iter + it,
+                        inc_iters.clone(),
+                        Some(rel),
+                        flips,
+                        wall,
+                        false,
+                    );
+                    let mut r = report;
+                    r.interrupted = true;
+                    obs.on_step_end(&r);
+                    return Err(CoreError::Interrupted {
+                        step: step.name.clone(),
+                        time: t,
+                    });
+                }
+            }
+            match set.algorithm {
+                Relaxation::KineticDamping => {
+                    let ke_new = kd_velocity(sim, &body_r, &mut body_v);
+                    if ke_new < ke_prev {
+                        kd_reset(sim, &mut body_v);
+                        ke_prev = 0.0;
+                        if since_mass >= set.mass_update_interval {
+                            update_masses(sim, set.mass_factor);
+                            since_mass = 0;
+                        }
+                    } else {
+                        move_all(sim, &body_v, 1.0);
+                        ke_prev = ke_new;
+                    }
+                }
+                Relaxation::Fire => {
+                    // power P = F·v
+                    let p = power(sim, &body_r, &body_v);
+                    if p > 0.0 {
+                        mix_velocity(sim, &body_r, &mut body_v, fire_alpha);
+                        fire_np += 1;
+                        if fire_np > FIRE_N_MIN {
+                            fire_dt = (fire_dt * FIRE_F_INC).min(FIRE_DT_MAX);
+                            fire_alpha *= FIRE_F_ALPHA;
+                        }
+                    } else {
+                        fire_dt *= FIRE_F_DEC;
+                        fire_alpha = FIRE_ALPHA0;
+                        fire_np = 0;
+                        kd_reset_no_back(sim, &mut body_v);
+                    }
+                    // semi-implicit Euler with step fire_dt
+                    fire_step(sim, &body_r, &mut body_v, fire_dt);
+                    if since_mass >= set.mass_update_interval {
+                        update_masses(sim, set.mass_factor);
+                        since_mass = 0;
+                    }
+                }
+            }
+            since_mass += 1;
+            it += 1;
+        }
+        total_iter += it;
+        inc_iters.push(it);
+        sim.state.stop();
+        frame(
+            sim,
+            obs,
+            index,
+            step,
+            total_iter,
+            inc as f64 / set.increments as f64,
+            rel,
+        );
+    }
+    sim.state.time = t_end;
+    sim.energies.kinetic = 0.0;
+    sim.energies.strain_film = sim.fields.tri.iter().map(|o| o.energy).sum();
+    sim.energies.strain_bar = sim.fields.bar.iter().map(|o| o.energy).sum();
+    sim.energies.load_potential = sim.load_potential();
+    let report = make_report(
+        sim,
+        step,
+        t0,
+        total_iter,
+        inc_iters,
+        Some(rel),
+        flips,
+        wall,
+        true,
+    );
+    obs.on_step_end(&report);
+    Ok(report)
+}
+
+fn make_report(
+    sim: &Simulation,
+    step: &Step,
+    t0: f64,
+    iterations: u64,
+    inc_iters: Vec<u64>,
+    residual: Option<f64>,
+    flips: u64,
+    wall: Instant,
+    converged: bool,
+) -> StepReport {
+    StepReport {
+        name: step.name.clone(),
+        method: "quasi-static",
+        converged,
+        interrupted: false,
+        iterations,
+        increment_iterations: inc_iters,
+        t_start: t0,
+        t_end: sim.state.time,
+        dt: None,
+        residual,
+        energies: sim.energies,
+        energy_balance_error: None,
+        state_flips: flips,
+        wall_s: wall.elapsed().as_secs_f64(),
+    }
+}
+
+fn frame(
+    sim: &Simulation,
+    obs: &mut dyn Observer,
+    index: usize,
+    step: &Step,
+    iteration: u64,
+    progress: f64,
+    rel: f64,
+) {
+    let mut en = sim.energies;
+    en.strain_film = sim.fields.tri.iter().map(|o| o.energy).sum();
+    en.strain_bar = sim.fields.bar.iter().map(|o| o.energy).sum();
+    obs.on_frame(&Frame {
+        step_index: index,
+        step_name: &step.name,
+        iteration,
+        time: sim.state.time,
+        progress,
+        model: &sim.model,
+        state: &sim.state,
+        fields: &sim.fields,
+        energies: &en,
+        residual: Some(rel),
+    });
+}
+
+fn kinetic(sim: &Simulation, body_v: &[([f64; 3], [f64; 3])]) -> f64 {
+    let ws = &sim.ws;
+    let mut ke = 0.0;
+    for (a, v) in sim.state.v.iter().enumerate() {
+        if ws.mask[a] & 16 == 0 {
+            ke += 0.5 * ws.mass[a] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        }
+    }
+    for (b, def) in sim.model.bodies.iter().enumerate() {
+        let bm = body_mass(def, &sim.state.bodies[b], &sim.state.x, &ws.mass, 0.0);
+        let (v, w) = body_v[b];
+        let iw = bm.inertia * nalgebra::Vector3::from(w);
+        ke += 0.5 * bm.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+            + 0.5 * (iw[0] * w[0] + iw[1] * w[1] + iw[2] * w[2]);
+    }
+    ke
+}
+
+/// `v += r/m` (Δt = 1); returns the new kinetic energy.
+fn kd_velocity(
+    sim: &mut Simulation,
+    body_r: &[([f64; 3], [f64; 3])],
+    body_v: &mut [([f64; 3], [f64; 3])],
+) -> f64 {
+    let Simulation {
+        model, state, ws, ..
+    } = sim;
+    let mass = &ws.mass;
+    let resid = &ws.resid;
+    let mask = &ws.mask;
+    state
+        .v
+        .par_chunks_mut(NODE_CHUNK)
+        .zip(ws.node_partial.par_iter_mut())
+        .enumerate()
+        .for_each(|(ci, (vc, part))| {
+            let base = ci * NODE_CHUNK;
+            let mut ke = 0.0;
+            for k in 0..vc.len() {
+                let a = base + k;
+                if mask[a] & 16 != 0 {
+                    continue;
+                }
+                let inv = 1.0 / mass[a];
+                let v = &mut vc[k];
+                for d in 0..3 {
+                    v[d] += resid[a][d] * inv;
+                }
+                ke += 0.5 * mass[a] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            }
+            *part = [ke, 0.0, 0.0, 0.0];
+        });
+    let mut ke: f64 = ws.node_partial.iter().map(|p| p[0]).sum();
+    for (b, def) in model.bodies.iter().enumerate() {
+        let bm = body_mass(def, &state.bodies[b], &state.x, mass, 0.0);
+        let (f, t) = body_r[b];
+        let inv = bm
+            .inertia
+            .try_inverse()
+            .unwrap_or_else(nalgebra::Matrix3::zeros);
+        let dw = inv * nalgebra::Vector3::from(t);
+        let (v, w) = &mut body_v[b];
+        for k in 0..3 {
+            v[k] += f[k] / bm.mass;
+            w[k] += dw[k];
+        }
+        let iw = bm.inertia * nalgebra::Vector3::from(*w);
+        ke += 0.5 * bm.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+            + 0.5 * (iw[0] * w[0] + iw[1] * w[1] + iw[2] * w[2]);
+    }
+    ke
+}
+
+/// Kinetic-energy peak: move back to the peak, `x −= ½(v − r/m)`, and stop.
+fn kd_reset(sim: &mut Simulation, body_v: &mut [([f64; 3], [f64; 3])]) {
+    {
+        let Simulation {
+            model, state, ws, ..
+        } = sim;
+        let mass = &ws.mass;
+        let resid = &ws.resid;
+        let mask = &ws.mask;
+        state
+            .x
+            .par_chunks_mut(NODE_CHUNK)
+            .zip(state.v.par_chunks_mut(NODE_CHUNK))
+            .enumerate()
+            .for_each(|(ci, (xc, vc))| {
+                let base = ci * NODE_CHUNK;
+                for k in 0..xc.len() {
+                    let a = base + k;
+                    if mask[a] & 16 != 0 {
+                        continue;
+                    }
+                    let inv = 1.0 / mass[a];
+                    for d in 0..3 {
+                        let v_old = vc[k][d] - resid[a][d] * inv;
+                        xc[k][d] -= 0.5 * v_old;
+                        vc[k][d] = 0.0;
+                    }
+                }
+            });
+        // bodies: undo half of the previous velocity (the added part is r/m; approximate the
+        // previous velocity by the current one minus that increment — recomputed cheaply by
+        // halving the current velocity step)
+        for (b, def) in model.bodies.iter().enumerate() {
+            let bs = &mut state.bodies[b];
+            let (v, w) = body_v[b];
+            for k in 0..3 {
+                bs.position[k] -= 0.5 * v[k];
+            }
+            rotate(bs, &(-0.5 * nalgebra::Vector3::from(w)));
+            place_tied_nodes(def, bs, &model.x0, &mut state.x, &mut state.v);
+        }
+    }
+    sim.state.stop();
+    body_v.iter_mut().for_each(|b| *b = ([0.0; 3], [0.0; 3]));
+}
+
+fn kd_reset_no_back(sim: &mut Simulation, body_v: &mut [([f64; 3], [f64; 3])]) {
+    sim.state.v.par_iter_mut().for_each(|v| *v = [0.0; 3]);
+    body_v.iter_mut().for_each(|b| *b = ([0.0; 3], [0.0; 3]));
+}
+
+/// `x += h·v` for free nodes and bodies (tied nodes placed rigidly).
+fn move_all(sim: &mut Simulation, body_v: &[([f64; 3], [f64; 3])], h: f64) {
+    let Simulation {
+        model, state, ws, ..
+    } = sim;
+    let mask = &ws.mask;
+    state
+        .x
+        .par_chunks_mut(NODE_CHUNK)
+        .zip(state.v.par_chunks(NODE_CHUNK))
+        .enumerate()
+        .for_each(|(ci, (xc, vc))| {
+            let base = ci * NODE_CHUNK;
+            for k in 0..xc.len() {
+                if mask[base + k] & 16 != 0 {
+                    continue;
+                }
+                for d in 0..3 {
+                    xc[k][d] += h * vc[k][d];
+                }
+            }
+        });
+    for (b, def) in model.bodies.iter().enumerate() {
+        let bs = &mut state.bodies[b];
+        let (v, w) = body_v[b];
+        for k in 0..3 {
+            bs.position[k] += h * v[k];
+        }
+        rotate(bs, &(h * nalgebra::Vector3::from(w)));
+        place_tied_nodes(def, bs, &model.x0, &mut state.x, &mut state.v);
+    }
+}
+
+fn power(
+    sim: &Simulation,
+    body_r: &[([f64; 3], [f64; 3])],
+    body_v: &[([f64; 3], [f64; 3])],
+) -> f64 {
+    let mut p = 0.0;
+    for (a, v) in sim.state.v.iter().enumerate() {
+        if sim.ws.mask[a] & 16 == 0 {
+            let r = sim.ws.resid[a];
+            p += r[0] * v[0] + r[1] * v[1] + r[2] * v[2];
+        }
+    }
+    for (b, (f, t)) in body_r.iter().enumerate() {
+        let (v, w) = body_v[b];
+        for k in 0..3 {
+            p += f[k] * v[k] + t[k] * w[k];
+        }
+    }
+    p
+}
+
+/// FIRE mixing `v ← (1−α)v + α|v|·F̂` in the mass-weighted metric.
+fn mix_velocity(
+    sim: &mut Simulation,
+    body_r: &[([f64; 3], [f64; 3])],
+    body_v: &mut [([f64; 3], [f64; 3])],
+    alpha: f64,
+) {
+    let mut vn2 = 0.0;
+    let mut fn2 = 0.0;
+    for (a, v) in sim.state.v.iter().enumerate() {
+        if sim.ws.mask[a] & 16 == 0 {
+            let m = sim.ws.mass[a];
+            let r = sim.ws.resid[a];
+            vn2 += m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            fn2 += (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) / m;
+        }
+    }
+    if fn2 <= 0.0 {
+        return;
+    }
+    let scale = (vn2 / fn2).sqrt();
+    let Simulation { state, ws, .. } = sim;
+    for (a, v) in state.v.iter_mut().enumerate() {
+        if ws.mask[a] & 16 == 0 {
+            let m = ws.mass[a];
+            for d in 0..3 {
+                v[d] = (1.0 - alpha) * v[d] + alpha * scale * ws.resid[a][d] / m;
+            }
+        }
+    }
+    for (b, (f, t)) in body_r.iter().enumerate() {
+        let _ = (f, t);
+        let (v, w) = &mut body_v[b];
+        for k in 0..3 {
+            v[k] *= 1.0 - alpha;
+            w[k] *= 1.0 - alpha;
+        }
+    }
+}
+
+fn fire_step(
+    sim: &mut Simulation,
+    body_r: &[([f64; 3], [f64; 3])],
+    body_v: &mut [([f64; 3], [f64; 3])],
+    h: f64,
+) {
+    {
+        let Simulation {
+            model, state, ws, ..
+        } = sim;
+        for (a, v) in state.v.iter_mut().enumerate() {
+            if ws.mask[a] & 16 == 0 {
+                let inv = h / ws.mass[a];
+                for d in 0..3 {
+                    v[d] += inv * ws.resid[a][d];
+                }
+            }
+        }
+        for (b, def) in model.bodies.iter().enumerate() {
+            let bm = body_mass(def, &state.bodies[b], &state.x, &ws.mass, 0.0);
+            let (f, t) = body_r[b];
+            let inv = bm
+                .inertia
+                .try_inverse()
+                .unwrap_or_else(nalgebra::Matrix3::zeros);
+            let dw = inv * nalgebra::Vector3::from(t);
+            let (v, w) = &mut body_v[b];
+            for k in 0..3 {
+                v[k] += h * f[k] / bm.mass;
+                w[k] += h * dw[k];
+            }
+        }
+    }
+    move_all(sim, body_v, h);
+}
