@@ -374,8 +374,7 @@ fn base64_header_and_data(out: &mut String, data: &[u8]) {
     let header = (data.len() as u64).to_le_bytes();
     let mut it = header.iter().chain(data.iter()).copied();
     out.reserve((data.len() + 8).div_ceil(3) * 4);
-    loop {
-        let Some(a) = it.next() else { break };
+    while let Some(a) = it.next() {
         let b = it.next();
         let c = it.next();
         let n = (a as u32) << 16 | (b.unwrap_or(0) as u32) << 8 | c.unwrap_or(0) as u32;

@@ -17,7 +17,9 @@ fn tmpdir(name: &str) -> std::path::PathBuf {
 }
 
 /// Unit square split in two triangles plus one diagonal bar.
-fn square() -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<[u32; 2]>) {
+type Mesh = (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<[u32; 2]>);
+
+fn square() -> Mesh {
     (
         vec![[0., 0., 0.], [1., 0., 0.], [1., 1., 0.], [0., 1., 0.]],
         vec![[0, 1, 2], [0, 2, 3]],

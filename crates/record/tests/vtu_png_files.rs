@@ -11,10 +11,13 @@ fn tmpdir(name: &str) -> std::path::PathBuf {
     d
 }
 
+/// (name, attributes, text) of one XML element.
+type Element = (String, Vec<(String, String)>, String);
+
 /// A minimal XML reader for the test: checks that tags nest and close, returns the elements
 /// as (name, attributes, text).
-fn parse_xml(s: &str) -> Vec<(String, Vec<(String, String)>, String)> {
-    let mut out: Vec<(String, Vec<(String, String)>, String)> = Vec::new();
+fn parse_xml(s: &str) -> Vec<Element> {
+    let mut out: Vec<Element> = Vec::new();
     let mut stack: Vec<(String, usize)> = Vec::new();
     let mut i = 0;
     let b = s.as_bytes();
@@ -59,7 +62,7 @@ fn parse_xml(s: &str) -> Vec<(String, Vec<(String, String)>, String)> {
     out
 }
 
-fn attr<'a>(e: &'a (String, Vec<(String, String)>, String), k: &str) -> Option<&'a str> {
+fn attr<'a>(e: &'a Element, k: &str) -> Option<&'a str> {
     e.1.iter().find(|(a, _)| a == k).map(|(_, v)| v.as_str())
 }
 
