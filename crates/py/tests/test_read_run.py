@@ -164,3 +164,33 @@ def test_read_run_then_theta_z_map(run):
     import matplotlib.pyplot as plt
 
     plt.close(fig)
+
+
+def test_principal_stresses(run):
+    p = run.principal_stresses()
+    assert p.shape == (3, 32, 2)
+    # Triangle 0, frame 2: (1e6 + 2, −5e5, 20); principal values by the closed form.
+    s11, s22, s12 = 1e6 + 2, -5e5, 20.0
+    r = np.hypot((s11 - s22) / 2, s12)
+    np.testing.assert_allclose(p[2, 0], [(s11 + s22) / 2 + r, (s11 + s22) / 2 - r], rtol=1e-15)
+    # Invariants: σ1 + σ2 = trace, σ1·σ2 = determinant.
+    s = run.stresses
+    np.testing.assert_allclose(p.sum(-1), s[..., 0] + s[..., 1], rtol=1e-12)
+    np.testing.assert_allclose(p.prod(-1), s[..., 0] * s[..., 1] - s[..., 2] ** 2, rtol=1e-9)
+
+
+def test_example_theta_z_stress_map(sample_dir, tmp_path):
+    """examples/theta_z_stress_map.py draws the map from a run file (exit 0) and rejects a
+    missing file with exit code 2."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("tz_example", ROOT / "examples" / "theta_z_stress_map.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    out = tmp_path / "map.png"
+    assert mod.main([str(sample_dir / "sample.mcap"), "--out", str(out)]) == 0
+    assert out.stat().st_size > 5000
+    assert mod.main([str(sample_dir / "sample.mcap"), "--component", "sigma1", "--method", "grid",
+                     "--out", str(out)]) == 0
+    assert mod.main([str(tmp_path / "none.mcap")]) == 2
+    assert mod.main([str(sample_dir / "sample.mcap"), "--frame", "7"]) == 2

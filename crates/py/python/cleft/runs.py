@@ -52,7 +52,8 @@ class Run:
 
     Frame arrays have the frame index first: ``times`` (F,), ``steps`` (F,), ``positions``
     (F, N, 3) in m, ``stresses`` (F, E, 3) as (σ11, σ22, σ12) in Pa in each triangle's local
-    frame, ``states`` (F, E) int8 (:data:`STATE_NAMES`), ``bar_forces`` (F, B) in N. A field a
+    frame (the solver writes the Cauchy stress in the meridional/hoop frame of each triangle:
+    σ11 meridional, σ22 hoop), ``states`` (F, E) int8 (:data:`STATE_NAMES`), ``bar_forces`` (F, B) in N. A field a
     frame did not record is NaN (``states``: −1); a field no frame recorded has size 0 in its
     second dimension. ``triangles`` (E, 3) and ``bars`` (B, 2) are zero-based node indices.
     ``energies`` and ``metrics`` map series names (``time``, ``step``, ``kinetic``, …) to 1-D
@@ -90,6 +91,14 @@ class Run:
             "states": self.states[i],
             "bar_forces": self.bar_forces[i],
         }
+
+    def principal_stresses(self) -> NDArray[np.float64]:
+        """Principal stresses ``(σ1 ≥ σ2)`` of every triangle and frame, shape (F, E, 2), Pa:
+        ``σ1,2 = (σ11 + σ22)/2 ± √(((σ11 − σ22)/2)² + σ12²)`` (frame-independent)."""
+        s = self.stresses
+        m = 0.5 * (s[..., 0] + s[..., 1])
+        r = np.sqrt((0.5 * (s[..., 0] - s[..., 1])) ** 2 + s[..., 2] ** 2)
+        return np.stack([m + r, m - r], axis=-1)
 
     def __repr__(self) -> str:
         return (
