@@ -45,7 +45,8 @@ pub fn inverse(m: &Mat3) -> Option<Mat3> {
     let mut inv = [[0.0; 3]; 3];
     for i in 0..3 {
         for j in 0..3 {
-            inv[i][j] = adj[i][j] / det;
+            // `+ 0.0` turns the −0.0 of a negated zero cofactor into 0.0 (cleaner output).
+            inv[i][j] = adj[i][j] / det + 0.0;
         }
     }
     Some(inv)

@@ -114,7 +114,11 @@ fn print_table(temperature: f64, s: &[f64; 3], time: f64, r: &Sf420Report) {
         ("S22(T)", r.s22, ""),
     ];
     for (name, v, unit) in rows {
-        println!("  {name:<20} {v:>14.6} {unit}");
+        if v != 0.0 && v.abs() < 0.1 {
+            println!("  {name:<20} {v:>14.6e} {unit}");
+        } else {
+            println!("  {name:<20} {v:>14.6} {unit}");
+        }
     }
     println!("  stiffness [D]⁻¹, MPa:");
     for row in &r.stiffness_mpa {
