@@ -211,6 +211,7 @@ def theta_z_map(
     fig, ax = _new_axes(ax, (9.0, 4.5))
     norm_kw = dict(vmin=vmin, vmax=vmax, cmap=cmap)
     if method == "mesh":
+        assert tri is not None  # checked above
         tc, zc, conn, src = _seam_fixed_triangles(theta, z, tri)
         T = mtri.Triangulation(np.degrees(tc), zc, conn)
         if kind == "element":
@@ -219,6 +220,7 @@ def theta_z_map(
             art = ax.tripcolor(T, v[tri[src]].ravel(), shading="gouraud", **norm_kw)
     else:
         if kind == "element":
+            assert tri is not None  # element fields need triangles (checked above)
             pt, pz, _ = cylindrical(x[tri].mean(axis=1), **cyl)
         else:
             pt, pz = theta, z

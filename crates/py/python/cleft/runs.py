@@ -71,8 +71,8 @@ class Run:
     triangles: NDArray[np.int64]
     bars: NDArray[np.int64]
     n_nodes: int
-    energies: Dict[str, NDArray[np.float64]] = field(default_factory=dict)
-    metrics: Dict[str, NDArray[np.float64]] = field(default_factory=dict)
+    energies: Dict[str, NDArray[Any]] = field(default_factory=dict)
+    metrics: Dict[str, NDArray[Any]] = field(default_factory=dict)
     summary: Dict[str, str] = field(default_factory=dict)
     run_info: Dict[str, str] = field(default_factory=dict)
     complete: bool = False
@@ -157,7 +157,8 @@ def decode_frame(data: bytes, *, path: Optional[str] = None, index: int = 0) -> 
     }
 
 
-def _series(rows: List[Dict[str, Any]]) -> Dict[str, NDArray[np.float64]]:
+def _series(rows: List[Dict[str, Any]]) -> Dict[str, NDArray[Any]]:
+    """Columns of JSON rows (union of the keys; a missing or null value is NaN; ``step`` int64)."""
     keys: List[str] = []
     for r in rows:
         for k in r:
