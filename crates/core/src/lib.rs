@@ -8,6 +8,7 @@ pub use cleft_materials as materials;
 pub use cleft_record as record;
 
 pub mod amplitude;
+pub mod cleft_test;
 pub mod constraint;
 pub mod element;
 pub mod error;

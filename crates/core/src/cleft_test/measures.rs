@@ -36,7 +36,11 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 fn unit(a: [f64; 3]) -> [f64; 3] {
     let n = dot(a, a).sqrt();
@@ -52,10 +56,19 @@ impl CylindricalFrame {
             return None;
         }
         let ez = unit(axis);
-        let seed = if ez[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+        let seed = if ez[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
         let ex = unit(sub(seed, scale(ez, dot(seed, ez))));
         let ey = cross(ez, ex);
-        Some(Self { origin: bottom, ex, ey, ez })
+        Some(Self {
+            origin: bottom,
+            ex,
+            ey,
+            ez,
+        })
     }
 
     /// `(r, θ, z)` of a point: radius from the axis, azimuth in (−π, π], height along the axis.
@@ -123,7 +136,13 @@ pub fn wrap_angle(a: f64) -> f64 {
 /// that the fold ingests leaves a jump in `Δθ` equal to the angle it occupied; away from the cleft
 /// `Δθ` varies slowly. The jump is the range `max Δθ − min Δθ` of the unrolled (unwrapped) ring.
 /// With no cleft (all `Δθ` equal), it is 0.
-pub fn lobes_ingested(ring: &[u32], theta_sym: &[f64], dtheta: &[f64], dr: &[f64], n_lobes: usize) -> f64 {
+pub fn lobes_ingested(
+    ring: &[u32],
+    theta_sym: &[f64],
+    dtheta: &[f64],
+    dr: &[f64],
+    n_lobes: usize,
+) -> f64 {
     if ring.len() < 3 {
         return 0.0;
     }
@@ -136,7 +155,12 @@ pub fn lobes_ingested(ring: &[u32], theta_sym: &[f64], dtheta: &[f64], dr: &[f64
     // Order the ring by azimuth measured from the cut, in [0, 2π).
     let mut order: Vec<(f64, f64)> = ring
         .iter()
-        .map(|&i| ((theta_sym[i as usize] - cut).rem_euclid(2.0 * PI), dtheta[i as usize]))
+        .map(|&i| {
+            (
+                (theta_sym[i as usize] - cut).rem_euclid(2.0 * PI),
+                dtheta[i as usize],
+            )
+        })
         .collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0));
     // Unwrap Δθ along the ring, so a jump larger than π between neighbours is not mistaken.
@@ -186,7 +210,13 @@ mod tests {
             })
             .collect();
         let (c, s) = (0.3f64.cos(), 0.3f64.sin()); // tilt about y by 0.3 rad, then shift
-        let mv = |p: [f64; 3]| [c * p[0] + s * p[2] + 5.0, p[1] - 1.0, -s * p[0] + c * p[2] + 2.0];
+        let mv = |p: [f64; 3]| {
+            [
+                c * p[0] + s * p[2] + 5.0,
+                p[1] - 1.0,
+                -s * p[0] + c * p[2] + 2.0,
+            ]
+        };
         let cur: Vec<[f64; 3]> = sym.iter().map(|&p| mv(p)).collect();
         let f0 = CylindricalFrame::through([0.0; 3], [0.0, 0.0, 4.0]).unwrap();
         let f1 = CylindricalFrame::through(mv([0.0; 3]), mv([0.0, 0.0, 4.0])).unwrap();
@@ -194,7 +224,8 @@ mod tests {
         for i in 0..sym.len() {
             assert!(d.dr[i].abs() < 1e-12 && d.dz[i].abs() < 1e-12, "node {i}");
         }
-        let spread = d.dtheta.iter().cloned().fold(f64::MIN, f64::max) - d.dtheta.iter().cloned().fold(f64::MAX, f64::min);
+        let spread = d.dtheta.iter().cloned().fold(f64::MIN, f64::max)
+            - d.dtheta.iter().cloned().fold(f64::MAX, f64::min);
         assert!(spread < 1e-12);
     }
 
@@ -206,7 +237,9 @@ mod tests {
         let per = 10;
         let m = n * per;
         let lobe = 2.0 * PI / n as f64;
-        let theta_sym: Vec<f64> = (0..m).map(|i| wrap_angle(i as f64 * 2.0 * PI / m as f64)).collect();
+        let theta_sym: Vec<f64> = (0..m)
+            .map(|i| wrap_angle(i as f64 * 2.0 * PI / m as f64))
+            .collect();
         let ingest = 3.0 * lobe;
         let fold_at = 1.5 * lobe;
         let mut dtheta = vec![0.0; m];
@@ -220,7 +253,11 @@ mod tests {
                 fold_at + (t - ingest) * (2.0 * PI) / (2.0 * PI - ingest)
             };
             dtheta[i] = wrap_angle(t_new - t);
-            dr[i] = if t < ingest { -1.0 + (t - fold_at).abs() } else { 0.0 };
+            dr[i] = if t < ingest {
+                -1.0 + (t - fold_at).abs()
+            } else {
+                0.0
+            };
         }
         let ring: Vec<u32> = (0..m as u32).collect();
         let lobes = lobes_ingested(&ring, &theta_sym, &dtheta, &dr, n);
