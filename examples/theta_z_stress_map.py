@@ -15,8 +15,9 @@ a clefting run at hand, the recorder's sample (a small cylinder) shows the mecha
     cargo run -p cleft-record --example write_sample -- out/sample
     .venv/bin/python examples/theta_z_stress_map.py out/sample/sample.mcap --out out/sample_map.png
 
-The stress components in the file are the Cauchy stress in each triangle's meridional/hoop
-frame, so ``s11`` (the default) is the meridional stress. The cylindrical axis is the global z
+The stress components in the file are in each triangle's local frame (docs/file-formats.md); the
+solver resolves them in the meridional/hoop frame, so ``s11`` (the default) is the meridional
+stress; ``sigma1``/``sigma2`` are frame-independent. The cylindrical axis is the global z
 axis unless given (for a tilted clefted hull pass the line through the two fitting centres).
 """
 

@@ -52,8 +52,9 @@ class Run:
 
     Frame arrays have the frame index first: ``times`` (F,), ``steps`` (F,), ``positions``
     (F, N, 3) in m, ``stresses`` (F, E, 3) as (σ11, σ22, σ12) in Pa in each triangle's local
-    frame (the solver writes the Cauchy stress in the meridional/hoop frame of each triangle:
-    σ11 meridional, σ22 hoop), ``states`` (F, E) int8 (:data:`STATE_NAMES`), ``bar_forces`` (F, B) in N. A field a
+    frame, in the solver's stress measure (docs/file-formats.md; the core resolves the Cauchy
+    stress in each triangle's meridional/hoop frame, so σ11 is meridional and σ22 hoop),
+    ``states`` (F, E) int8 (:data:`STATE_NAMES`), ``bar_forces`` (F, B) in N. A field a
     frame did not record is NaN (``states``: −1); a field no frame recorded has size 0 in its
     second dimension. ``triangles`` (E, 3) and ``bars`` (B, 2) are zero-based node indices.
     ``energies`` and ``metrics`` map series names (``time``, ``step``, ``kinetic``, …) to 1-D
