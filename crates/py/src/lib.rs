@@ -3,8 +3,11 @@
 
 use pyo3::prelude::*;
 
+mod materials;
+
 #[pymodule]
 fn _cleft(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    materials::register(m)?;
     Ok(())
 }
