@@ -27,30 +27,37 @@ pub struct FilmSection {
     /// engineering shear), used for the stable time step and the fictitious masses. By default
     /// [`probe_stiffness`] measures it from the law; override it with [`FilmSection::with_stiffness`].
     pub stiffness: [[f64; 3]; 3],
+    /// Largest plane-wave modulus over all directions, Pa (cached from
+    /// [`FilmLaw::wave_modulus`]; at least `max(C11, C22)` of `stiffness`).
+    pub wave: f64,
 }
 
 impl FilmSection {
     /// A section whose stiffness bound is probed from the law.
     pub fn new(law: FilmLaw, thickness: f64, density: f64) -> Self {
         let stiffness = probe_stiffness(&law);
+        let wave = law.wave_modulus().max(stiffness[0][0]).max(stiffness[1][1]);
         FilmSection {
             law,
             thickness,
             density,
             stiffness,
+            wave,
         }
     }
 
     /// Replace the probed stiffness bound.
     pub fn with_stiffness(mut self, c: [[f64; 3]; 3]) -> Self {
         self.stiffness = c;
+        self.wave = self.law.wave_modulus().max(c[0][0]).max(c[1][1]);
         self
     }
 
-    /// Largest diagonal term `max(C11, C22)`: for an isotropic film `E/(1−ν²)`, so the
-    /// dilatational wave speed is `c_d = √(C11/ρ)` (PROCEDURES.md §0).
+    /// The plane-wave modulus `M`: `E/(1−ν²)` for an isotropic film, so the dilatational wave
+    /// speed is `c_d = √(M/ρ)` (PROCEDURES.md §0).
+    #[inline]
     pub fn wave_modulus(&self) -> f64 {
-        self.stiffness[0][0].max(self.stiffness[1][1])
+        self.wave
     }
 }
 
