@@ -16,3 +16,11 @@ pub mod error;
 
 pub use design::{Design, DesignSummary};
 pub use error::{DesignError, MeshError};
+pub mod build;
+pub mod lobe_surface;
+pub mod mesh;
+pub mod resolution;
+
+pub use build::{NodeImage, SectorMesh, build_hull, build_sector};
+pub use mesh::{BalloonMesh, Fitting};
+pub use resolution::Resolution;

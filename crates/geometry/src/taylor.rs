@@ -77,6 +77,16 @@ impl TaylorCurve {
         (SQRT_2 * sn * dn, cn * cn)
     }
 
+    /// `(r, z, dr/ds, dz/ds)` at `s` with one amplitude evaluation.
+    pub fn station(&self, s: f64) -> (f64, f64, f64, f64) {
+        let u = self.u(s);
+        let phi = am(u, M);
+        let (sn, cn) = phi.sin_cos();
+        let dn = (1.0 - M * sn * sn).sqrt();
+        let z = self.radius / SQRT_2 * (2.0 * (self.e - incomplete_e(phi, M)) - (self.k - u));
+        (self.radius * cn, z, SQRT_2 * sn * dn, cn * cn)
+    }
+
     /// Height of the equator above the nadir, `R(2E − K)/√2`.
     pub fn half_height(&self) -> f64 {
         self.radius * (2.0 * self.e - self.k) / SQRT_2
@@ -176,6 +186,18 @@ mod tests {
         assert_relative_eq!(length_over_radius(), 2.622058, max_relative = 1e-4);
         let c = TaylorCurve::from_length(35.45);
         assert_relative_eq!(c.radius, 35.45 / 2.622058, max_relative = 1e-4);
+    }
+
+    #[test]
+    fn station_agrees_with_the_separate_functions() {
+        let c = TaylorCurve::from_radius(3.0);
+        for i in 0..=20 {
+            let s = c.length() * i as f64 / 20.0;
+            let (r, z, dr, dz) = c.station(s);
+            let t = c.tangent(s);
+            assert!((r - c.r(s)).abs() < 1e-14 && (z - c.z(s)).abs() < 1e-14);
+            assert!((dr - t.0).abs() < 1e-14 && (dz - t.1).abs() < 1e-14);
+        }
     }
 
     #[test]
