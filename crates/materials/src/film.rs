@@ -37,7 +37,9 @@ pub enum FilmLaw {
         criterion: WrinklingCriterion,
     },
     /// StratoFilm 420, pseudoelastic with superposition of increments, Kang–Im when wrinkled.
-    Sf420(Sf420Film),
+    /// Boxed (its Prony table is ~0.5 kB) so that the enum stays small; the box is made once at
+    /// construction, never in an evaluation.
+    Sf420(Box<Sf420Film>),
 }
 
 impl FilmLaw {
@@ -65,12 +67,15 @@ impl FilmLaw {
 
     /// StratoFilm 420 at a temperature (K), mixed criterion.
     pub fn sf420(temperature_k: f64) -> Self {
-        FilmLaw::Sf420(Sf420Film::new(temperature_k))
+        FilmLaw::Sf420(Box::new(Sf420Film::new(temperature_k)))
     }
 
     /// StratoFilm 420 at a temperature (K) with a chosen criterion.
     pub fn sf420_with(temperature_k: f64, criterion: WrinklingCriterion) -> Self {
-        FilmLaw::Sf420(Sf420Film::with_criterion(temperature_k, criterion))
+        FilmLaw::Sf420(Box::new(Sf420Film::with_criterion(
+            temperature_k,
+            criterion,
+        )))
     }
 
     /// The largest plane-wave modulus `M` (Pa) of the taut film over all directions, for the

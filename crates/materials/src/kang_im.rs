@@ -36,6 +36,11 @@ pub const CONTRACTION_SLACK: f64 = 1e-12;
 /// Iteration cap of one regula falsi refinement (Illinois converges superlinearly; ~10 are used).
 pub const MAX_ITERATIONS: usize = 100;
 
+const COS_PI_10: f64 = 0.9510565162951535;
+const SIN_PI_10: f64 = 0.3090169943749474;
+const COS_PI_50: f64 = 0.9980267284282716;
+const SIN_PI_50: f64 = 0.06279051952931337;
+
 /// A wrinkled (uniaxial) stress found by Kang–Im.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Wrinkle {
@@ -70,6 +75,12 @@ struct Eval {
 #[inline]
 fn eval(c_hat: &Orthotropic, strain: &Voigt, alpha: f64) -> Eval {
     let (s, c) = alpha.sin_cos();
+    eval_cs(c_hat, strain, alpha, c, s)
+}
+
+/// [`eval`] with `c = cos α`, `s = sin α` given.
+#[inline]
+fn eval_cs(c_hat: &Orthotropic, strain: &Voigt, alpha: f64, c: f64, s: f64) -> Eval {
     let m = c_hat.rotated_cs(c, s);
     let [ex, ey, gxy] = rotate_strain(strain, c, s);
     let den = m[1][2] * m[2][1] - m[1][1] * m[2][2];
@@ -194,6 +205,27 @@ mod tests {
         let w = kang_im_stress(&c, &[1.0 / 200.0, -0.6 / 200.0, 0.0]).unwrap();
         assert!(w.angle.min(PI - w.angle) < 1e-9, "{w:?}");
         assert!((w.tension - 1.0).abs() < 1e-9 && (w.stress[0] - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn fine_search_finds_the_coarse_root() {
+        // The 50-interval pass (used when 10 find nothing) must land on the same wrinkle.
+        let c = Orthotropic::from_engineering(300.0, 120.0, 0.5, 40.0).unwrap();
+        for e in [
+            [1e-3, -2e-3, 5e-4],
+            [-1e-3, 2e-3, -3e-3],
+            [4e-3, -4e-3, 0.0],
+        ] {
+            let (a, b) = (
+                search(&c, &e, COARSE_INTERVALS, 4e-3).unwrap(),
+                search(&c, &e, FINE_INTERVALS, 4e-3).unwrap(),
+            );
+            assert!(
+                (a.alpha - b.alpha).abs() < 1e-10
+                    && (a.tension - b.tension).abs() < 1e-10 * a.tension,
+                "{e:?}"
+            );
+        }
     }
 
     #[test]
