@@ -21,12 +21,15 @@ enum Command {
     /// Evaluate a material law at one state (for checking and for tables).
     #[command(subcommand)]
     Materials(cmd::materials::MaterialsCommand),
+    /// Closed-form geometry and clefting criteria of a design file.
+    Design(cmd::design::DesignArgs),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Materials(c) => cmd::materials::run(c),
+        Command::Design(a) => cmd::design::run(a),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");
