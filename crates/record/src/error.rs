@@ -13,6 +13,13 @@ pub enum RecordError {
         #[source]
         source: std::io::Error,
     },
+    /// A run file could not be read.
+    #[error("cannot read {path}: {source} (check the path)")]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
     /// The MCAP library reported an error.
     #[error("MCAP writer failed on {path}: {source}")]
     Mcap {

@@ -41,6 +41,7 @@ pub mod layout;
 mod mcap_recorder;
 mod mesh;
 mod partial;
+pub mod read;
 mod scene;
 mod vtu;
 
@@ -50,5 +51,6 @@ pub use json::{ENERGIES_SCHEMA, METRICS_SCHEMA};
 pub use mcap_recorder::{McapOptions, McapRecorder, McapStats, topics};
 pub use mesh::{Energies, Frame, Topology, major_principal, wrinkle_state};
 pub use partial::partial_path;
+pub use read::{RunScan, scan_run};
 pub use scene::{ColorRange, HullColoring};
 pub use vtu::{Field, FieldValues, VtuSeries};
