@@ -27,6 +27,7 @@ pub struct PointTriangle {
 
 /// Closest point on triangle `(a, b, c)` to `p` (Ericson §5.1.5). Degenerate (zero-area)
 /// triangles are handled: the result is then the closest point of the nearest edge.
+#[inline]
 pub fn point_triangle(p: Vector, a: Vector, b: Vector, c: Vector) -> PointTriangle {
     let ab = b - a;
     let ac = c - a;
@@ -138,6 +139,7 @@ pub struct SegmentSegment {
 /// Closest points between segments `p0p1` and `q0q1` (Ericson §5.1.9). Parallel segments
 /// (|d1 × d2|² below `1e-14·|d1|²|d2|²`) take `s` from the first segment's start clamped
 /// onto the overlap, which is one of the (non-unique) closest pairs.
+#[inline]
 pub fn segment_segment(p0: Vector, p1: Vector, q0: Vector, q1: Vector) -> SegmentSegment {
     let d1 = p1 - p0;
     let d2 = q1 - q0;
@@ -183,6 +185,28 @@ pub fn segment_segment(p0: Vector, p1: Vector, q0: Vector, q1: Vector) -> Segmen
         p: p0 + d1 * s,
         q: q0 + d2 * t,
     }
+}
+
+/// Cheap lower bound of the distance between segments `p0p1` and `q0q1`: the distance
+/// between their midpoints less both half-lengths (bounding spheres). Used to skip the exact
+/// closest-point computation for pairs that are clearly apart.
+#[inline]
+pub fn segment_segment_lower_bound(p0: Vector, p1: Vector, q0: Vector, q1: Vector) -> f64 {
+    let mp = (p0 + p1) * 0.5;
+    let mq = (q0 + q1) * 0.5;
+    (mp - mq).length() - 0.5 * ((p1 - p0).length() + (q1 - q0).length())
+}
+
+/// Cheap lower bound of the distance from `p` to triangle `(a, b, c)`: distance to the
+/// centroid less the largest centroid–vertex distance (bounding sphere).
+#[inline]
+pub fn point_triangle_lower_bound(p: Vector, a: Vector, b: Vector, c: Vector) -> f64 {
+    let g = (a + b + c) * (1.0 / 3.0);
+    let r2 = (a - g)
+        .length_squared()
+        .max((b - g).length_squared())
+        .max((c - g).length_squared());
+    (p - g).length() - r2.sqrt()
 }
 
 #[cfg(test)]

@@ -37,7 +37,9 @@ use parry3d_f64::partitioning::{
 use rayon::prelude::*;
 
 use crate::ContactError;
-use crate::distance::{point_triangle, segment_segment};
+use crate::distance::{
+    point_triangle, point_triangle_lower_bound, segment_segment, segment_segment_lower_bound,
+};
 use crate::intersect::exact_box;
 use crate::options::{ContactOptions, Stiffness};
 use crate::topology::{Masks, masks, unique_edges, validate_mesh};
@@ -552,6 +554,9 @@ impl SelfContact {
                                 continue;
                             }
                             let [a, b, c] = tri.map(|i| Vector::from_array(positions[i as usize]));
+                            if point_triangle_lower_bound(p, a, b, c) >= r {
+                                continue;
+                            }
                             let pt = point_triangle(p, a, b, c);
                             if (p - pt.closest).length_squared() < r * r {
                                 out.push(VtCand { v, t, side: 0 });
@@ -606,12 +611,14 @@ impl SelfContact {
                             if f[0] == e[0] || f[0] == e[1] || f[1] == e[0] || f[1] == e[1] {
                                 continue;
                             }
-                            let ss = segment_segment(
-                                p0,
-                                p1,
+                            let (q0, q1) = (
                                 Vector::from_array(positions[f[0] as usize]),
                                 Vector::from_array(positions[f[1] as usize]),
                             );
+                            if segment_segment_lower_bound(p0, p1, q0, q1) >= r {
+                                continue;
+                            }
+                            let ss = segment_segment(p0, p1, q0, q1);
                             if (ss.p - ss.q).length_squared() < r * r {
                                 out.push(EeCand { a: ea, b: eb });
                             }
@@ -648,6 +655,13 @@ impl SelfContact {
                     let tri = tris[c.t as usize];
                     let p = x(c.v);
                     let [a, b, cc] = tri.map(x);
+                    // Clearly apart (bounding sphere): no force, and the side is forgotten, to
+                    // be taken afresh when the pair comes closer (it cannot cross the face
+                    // without coming within the gap first).
+                    if point_triangle_lower_bound(p, a, b, cc) >= gap {
+                        c.side = 0;
+                        continue;
+                    }
                     let pt = point_triangle(p, a, b, cc);
                     let sep = p - pt.closest;
                     let dist = sep.length();
@@ -660,6 +674,12 @@ impl SelfContact {
                         let s = if c.side == 0 { 1.0 } else { c.side as f64 };
                         (s * h, nrm * s)
                     } else {
+                        if dist >= gap {
+                            // Outside the face region and the gap: forget the side (it may
+                            // go round the edge to the other side).
+                            c.side = 0;
+                            continue;
+                        }
                         if dist <= 0.0 {
                             continue;
                         }
@@ -691,7 +711,11 @@ impl SelfContact {
                 out.clear();
                 for c in cands {
                     let (e, f) = (edges[c.a as usize], edges[c.b as usize]);
-                    let ss = segment_segment(x(e[0]), x(e[1]), x(f[0]), x(f[1]));
+                    let (p0, p1, q0, q1) = (x(e[0]), x(e[1]), x(f[0]), x(f[1]));
+                    if segment_segment_lower_bound(p0, p1, q0, q1) >= gap {
+                        continue;
+                    }
+                    let ss = segment_segment(p0, p1, q0, q1);
                     let sep = ss.p - ss.q;
                     let d = sep.length();
                     if d >= gap || d <= 0.0 {
