@@ -19,6 +19,11 @@ pub struct State {
     pub history: Vec<StrainHistory>,
     /// Rigid-body states, one per [`Model::bodies`].
     pub bodies: Vec<BodyState>,
+    /// True when `v` holds the half-step velocities `v_{n−½}` of an explicit run (set by an
+    /// explicit step); false when `v` is a velocity at the current time (a new state, after
+    /// [`State::stop`] or a quasi-static step, or set by the user), in which case the next
+    /// explicit step starts with the half step `v_{½} = v_0 + ½Δt·a_0`.
+    pub velocity_half_step: bool,
 }
 
 impl State {
@@ -34,12 +39,14 @@ impl State {
                 .iter()
                 .map(|b| BodyState::at_rest(b.reference))
                 .collect(),
+            velocity_half_step: false,
         }
     }
 
     /// Zero all velocities (nodes and bodies) — "restart from the current geometry at rest".
     pub fn stop(&mut self) {
         self.v.iter_mut().for_each(|v| *v = [0.0; 3]);
+        self.velocity_half_step = false;
         for b in &mut self.bodies {
             b.velocity = [0.0; 3];
             b.angular_velocity = [0.0; 3];

@@ -117,6 +117,11 @@ pub(crate) fn run(
             ws,
             ..
         } = sim;
+        let dtv = if i == 0 && !state.velocity_half_step {
+            0.5 * dt
+        } else {
+            dt
+        };
         let sums = internal_forces(model, state, fields, ws, b1 > 0.0);
         let mut body_ext = std::mem::take(&mut fields.body_load);
         external_forces(model, state, loads, fields, &mut body_ext);
@@ -144,7 +149,7 @@ pub(crate) fn run(
                     if m <= 0.0 {
                         continue;
                     }
-                    let inv = dt / m;
+                    let inv = dtv / m;
                     let mut vbar2 = 0.0;
                     for d in 0..3 {
                         let vo = vc[k][d];
@@ -172,7 +177,7 @@ pub(crate) fn run(
             ws.v_old[a] = state.v[a];
             for d in 0..3 {
                 state.v[a][d] += if m > 0.0 {
-                    dt / m * (f_ext[a][d] - f_int[a][d])
+                    dtv / m * (f_ext[a][d] - f_int[a][d])
                 } else {
                     0.0
                 };
@@ -193,7 +198,7 @@ pub(crate) fn run(
                     fields.reaction[a][d] -= reaction_of(
                         mass[a],
                         corr * nrm[d],
-                        dt,
+                        dtv,
                         f_ext[a][d] - f_int[a][d],
                         nrm[d],
                     );
@@ -209,7 +214,7 @@ pub(crate) fn run(
             state.v[a][d] = v_new;
             let m = mass[a];
             fields.reaction[a][d] = if m > 0.0 {
-                m * (v_new - v_free) / dt
+                m * (v_new - v_free) / dtv
             } else {
                 f_int[a][d] - f_ext[a][d]
             };
@@ -259,7 +264,7 @@ pub(crate) fn run(
                 force,
                 torque,
                 &constraints.bodies[b],
-                dt,
+                dtv,
                 dt,
                 tn1,
                 true,
@@ -291,6 +296,7 @@ pub(crate) fn run(
             .max(en.kinetic)
             .max(en.external_work.abs());
         state.time = tn1;
+        state.velocity_half_step = true;
         if !ke.is_finite() {
             return Err(CoreError::Diverged {
                 step: step.name.clone(),

@@ -1,0 +1,200 @@
+//! Solver checks: undamped explicit energy conservation, the bar-mass period, rigid bodies in
+//! equilibrium, and the same bits for 1 and 2 threads.
+
+use cleft_core::materials::{Cable, FilmLaw};
+use cleft_core::procedure::shear::{ShearConfig, ShearMethod, run_shear};
+use cleft_core::{
+    Amplitude, ExplicitSettings, FilmSection, Gravity, ModelBuilder, NoObserver, RelaxSettings,
+    RigidBody, Simulation, Step, Tendon,
+};
+
+/// A pre-stretched square membrane (boundary fixed at 1% biaxial stretch), interior nodes
+/// displaced in plane and released: an undamped explicit run conserves energy.
+#[test]
+fn undamped_explicit_oscillation_conserves_energy() {
+    let n = 8;
+    let mut b = ModelBuilder::new();
+    let f = b.add_film(FilmSection::new(FilmLaw::isotropic(1e9, 0.3), 1e-4, 1000.0));
+    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
+    let mut boundary = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            b.add_node([i as f64 / n as f64, j as f64 / n as f64, 0.0]);
+            if i == 0 || j == 0 || i == n || j == n {
+                boundary.push(id(i, j));
+            }
+        }
+    }
+    for j in 0..n {
+        for i in 0..n {
+            let (a, bb, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            for t in [[a, bb, c], [a, c, d]] {
+                let p = |k: u32| [b.node_position(k)[0], b.node_position(k)[1]];
+                b.add_triangle(t, [p(t[0]), p(t[1]), p(t[2])], f);
+            }
+        }
+    }
+    let mut sim = Simulation::new(b.build().unwrap());
+    for a in 0..sim.model.n_nodes() {
+        let x0 = sim.model.x0[a];
+        sim.state.x[a] = [1.01 * x0[0], 1.01 * x0[1], 0.0];
+        let is_b = boundary.contains(&(a as u32));
+        if !is_b {
+            sim.state.x[a][0] +=
+                2e-3 * (std::f64::consts::PI * x0[0]).sin() * (std::f64::consts::PI * x0[1]).sin();
+            sim.state.x[a][2] =
+                5e-3 * (std::f64::consts::PI * x0[0]).sin() * (std::f64::consts::PI * x0[1]).sin();
+        }
+    }
+    sim.constraints.fix_all(&boundary, &sim.state);
+    let u0 = sim.evaluate().strain();
+    let set = ExplicitSettings {
+        bulk_viscosity: 0.0,
+        ..Default::default()
+    };
+    // c = √(E/ρ(1−ν²)) ≈ 1048 m/s: 20 ms is ~10 in-plane periods, a few out-of-plane ones
+    let r = sim
+        .run_step(&Step::explicit("free", 0.02, set), &mut NoObserver)
+        .unwrap();
+    let err = r.energy_balance_error.unwrap();
+    println!(
+        "energy balance error {err:e}, U0 {u0}, U end {}, KE end {}",
+        r.energies.strain(),
+        r.energies.kinetic
+    );
+    assert!(err < 0.01, "energy drift {err}");
+    // and the motion was real: energy went back and forth between strain and kinetic
+    assert!(r.energies.kinetic > 1e-4 * u0 || (r.energies.strain() - u0).abs() > 1e-4 * u0);
+}
+
+/// A point mass on a bar: period `2π√(mL0/EA)` and energy exchange, explicit, undamped.
+#[test]
+fn bar_mass_period_matches_analytic() {
+    let mut b = ModelBuilder::new();
+    let a = b.add_node([0.0, 0.0, 0.0]);
+    let c = b.add_node([1.0, 0.0, 0.0]);
+    let t = b.add_tendon(Tendon {
+        cable: Cable { ea: 1000.0 },
+        mass_per_length: 0.0,
+    });
+    b.add_bar([a, c], 1.0, t);
+    b.add_point_mass(c, 2.0);
+    let mut sim = Simulation::new(b.build().unwrap());
+    sim.constraints.fix_all(&[a], &sim.state);
+    sim.constraints.fix(&[c], [false, true, true], &sim.state);
+    sim.state.x[c as usize][0] = 1.01; // stretched 1%: oscillates about L0 but goes slack below
+    // with no compression the motion is half a cosine in tension then free flight; check the
+    // time to reach L0 = quarter period of the tensile oscillation
+    let omega = (1000.0f64 / (2.0 * 1.0)).sqrt();
+    let quarter = std::f64::consts::FRAC_PI_2 / omega;
+    let set = ExplicitSettings {
+        bulk_viscosity: 0.0,
+        safety: 0.1,
+        ..Default::default()
+    };
+    sim.run_step(&Step::explicit("q", quarter, set), &mut NoObserver)
+        .unwrap();
+    let x = sim.state.x[c as usize][0];
+    // central differences lag by a phase of ≈ ωt·(ωΔt)²/24 = 2.6e-3 rad here: 2.6e-5 m
+    assert!(
+        (x - 1.0).abs() < 5e-5,
+        "at a quarter period the bar is back at L0: x = {x}"
+    );
+    // speed = ω·0.01
+    let v = sim.state.v[c as usize][0];
+    assert!((v.abs() / (omega * 0.01) - 1.0).abs() < 1e-2, "v = {v}");
+}
+
+/// A rigid body of mass M hung from two vertical tendons through two tied nodes; gravity on:
+/// quasi-static equilibrium stretches each bar by `Mg/(2EA)·L0`.
+#[test]
+fn rigid_body_hangs_on_two_bars() {
+    let mut b = ModelBuilder::new();
+    let a0 = b.add_node([-1.0, 0.0, 2.0]);
+    let a1 = b.add_node([1.0, 0.0, 2.0]);
+    let t0 = b.add_node([-1.0, 0.0, 0.0]);
+    let t1 = b.add_node([1.0, 0.0, 0.0]);
+    let ten = b.add_tendon(Tendon {
+        cable: Cable { ea: 1.0e4 },
+        mass_per_length: 0.0,
+    });
+    b.add_bar([a0, t0], 2.0, ten);
+    b.add_bar([a1, t1], 2.0, ten);
+    let m = 10.0;
+    let i = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    b.add_body(RigidBody::new(
+        "weight",
+        [0.0, 0.0, 0.0],
+        m,
+        i,
+        vec![t0, t1],
+    ));
+    let mut sim = Simulation::new(b.build().unwrap());
+    sim.constraints.fix_all(&[a0, a1], &sim.state);
+    // one translation along x and the rotation about z are mechanisms of two vertical bars:
+    // fix them
+    sim.constraints.body_mut(0).translation[0] = cleft_core::AxisMotion::Fixed;
+    sim.constraints.body_mut(0).translation[1] = cleft_core::AxisMotion::Fixed;
+    sim.constraints.body_mut(0).rotation[2] = cleft_core::AxisMotion::Fixed;
+    sim.constraints.body_mut(0).rotation[0] = cleft_core::AxisMotion::Fixed;
+    sim.add_load(Box::new(Gravity::default()), Amplitude::Constant(1.0));
+    let mut set = RelaxSettings::default();
+    set.tolerance = 1e-9;
+    sim.run_step(&Step::quasi_static("hang", 1.0, set), &mut NoObserver)
+        .unwrap();
+    let g = 9.80665;
+    let dz = m * g / 2.0 / 1.0e4 * 2.0;
+    let z = sim.state.bodies[0].position[2];
+    assert!(
+        (z + dz).abs() < 1e-6 * dz.max(1.0),
+        "body z = {z}, expected {}",
+        -dz
+    );
+    for &t in &[t0, t1] {
+        assert!((sim.state.x[t as usize][2] + dz).abs() < 1e-6);
+    }
+    assert!((sim.fields.bar[0].axial - m * g / 2.0).abs() < 1e-6 * m * g);
+}
+
+fn shear_positions(threads: usize) -> Vec<[f64; 3]> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut cfg = ShearConfig::isotropic(2400, ShearMethod::Explicit);
+        cfg.schedule.segments.truncate(1);
+        let (sim, _) = run_shear(&cfg, &mut NoObserver).unwrap();
+        sim.state.x.clone()
+    })
+}
+
+fn relax_positions(threads: usize) -> Vec<[f64; 3]> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let cfg = ShearConfig::isotropic(2400, ShearMethod::QuasiStatic);
+        let (sim, _) = run_shear(&cfg, &mut NoObserver).unwrap();
+        sim.state.x.clone()
+    })
+}
+
+#[test]
+fn one_and_two_threads_give_identical_bits() {
+    let a = shear_positions(1);
+    let b = shear_positions(2);
+    assert!(
+        a.iter()
+            .zip(&b)
+            .all(|(p, q)| p.iter().zip(q).all(|(u, v)| u.to_bits() == v.to_bits()))
+    );
+    let a = relax_positions(1);
+    let b = relax_positions(2);
+    assert!(
+        a.iter()
+            .zip(&b)
+            .all(|(p, q)| p.iter().zip(q).all(|(u, v)| u.to_bits() == v.to_bits()))
+    );
+}
