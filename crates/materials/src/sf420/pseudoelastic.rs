@@ -31,7 +31,8 @@
 //! larger D11 for every increment), so `h` is decreasing, `h(0) ≥ 0` and `h(h(0)) ≤ 0`: the root
 //! is bracketed by `[0, h(0)]` and found by regula falsi (Illinois) to
 //! `|Δx| ≤ X_TOLERANCE_MPA + X_TOLERANCE_REL·x` (then the stress is converged to ~1e-12
-//! relative, since `dlnσ/dx ≈ 0.13 MPa⁻¹`); 6–12 evaluations of `h`. With at most one increment
+//! relative, since `dlnσ/dx ≈ 0.13 MPa⁻¹`); the test `fixed_point_converges_in_few_evaluations`
+//! checks that it takes at most 20 evaluations of `h` over a range of stresses (≈10–12 seen). With at most one increment
 //! `ε̃ = ε/D11` and the wrinkled response is computed once and scaled by `1/D11(x)` per
 //! iteration (exact, by homogeneity); with more, each iteration redoes the response of `ε̃(x)`.
 //! If `h(h(0)) > 0` (possible only for non-proportional histories where σ_eff is not monotone in
@@ -155,6 +156,12 @@ impl Sf420Film {
 
     /// Response in MPa and the excess stress `x` of the converged fixed point.
     pub fn respond_mpa(&self, input: &LawInput<'_>) -> (MembraneResponse, f64) {
+        let (r, x, _) = self.solve(input);
+        (r, x)
+    }
+
+    /// [`Sf420Film::respond_mpa`] plus the number of evaluations of `h(x)` it took.
+    fn solve(&self, input: &LawInput<'_>) -> (MembraneResponse, f64, usize) {
         let inc = Increments::from(&input.strain, input.history);
         let t = input.time;
         // With one increment the response of ε/D11 is the response of ε scaled by 1/D11.
@@ -191,19 +198,21 @@ impl Sf420Film {
         };
         let lo = eval(0.0);
         if lo.h <= 0.0 {
-            return (lo.response, 0.0);
+            return (lo.response, 0.0, 1);
         }
         let hi = eval(lo.h);
         if hi.h >= 0.0 {
-            return (hi.response, hi.x);
+            return (hi.response, hi.x, 2);
         }
-        let best = illinois(eval, lo, hi);
-        (best.response, best.x)
+        let (best, n) = illinois(eval, lo, hi);
+        (best.response, best.x, n + 2)
     }
 }
 
-/// Regula falsi (Illinois) for `h(x) = 0` on a bracket with `h(a) > 0 > h(b)`.
-fn illinois(eval: impl Fn(f64) -> Trial, mut a: Trial, mut b: Trial) -> Trial {
+/// Regula falsi (Illinois) for `h(x) = 0` on a bracket with `h(a) > 0 > h(b)`; returns the best
+/// trial and the number of evaluations.
+fn illinois(eval: impl Fn(f64) -> Trial, mut a: Trial, mut b: Trial) -> (Trial, usize) {
+    let mut n = 0;
     let (mut ha, mut hb) = (a.h, b.h);
     let mut side = 0i8;
     let mut best = if a.h.abs() < b.h.abs() { a } else { b };
@@ -212,6 +221,7 @@ fn illinois(eval: impl Fn(f64) -> Trial, mut a: Trial, mut b: Trial) -> Trial {
             break;
         }
         let c = eval((a.x * hb - b.x * ha) / (hb - ha));
+        n += 1;
         if c.h.abs() < best.h.abs() {
             best = c;
         }
@@ -234,7 +244,7 @@ fn illinois(eval: impl Fn(f64) -> Trial, mut a: Trial, mut b: Trial) -> Trial {
             side = 1;
         }
     }
-    best
+    (best, n)
 }
 
 impl MembraneLaw for Sf420Film {
@@ -245,6 +255,43 @@ impl MembraneLaw for Sf420Film {
         MembraneResponse {
             stress: r.stress.map(|v| v * PA_PER_MPA),
             ..r
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sf420::shift::sigma_eff;
+
+    /// The fixed point converges (the returned stress reproduces its own x) in few evaluations,
+    /// from the linear range to well past σ0, taut and wrinkled, one and two increments.
+    #[test]
+    fn fixed_point_converges_in_few_evaluations() {
+        let law = Sf420Film::new(293.0);
+        let mut two = StrainHistory {
+            count: 2,
+            ..Default::default()
+        };
+        two.start_time[1] = 300.0;
+        two.start_strain[1] = [0.01, -0.02, 0.005];
+        for h in [StrainHistory::default(), two] {
+            for scale in [1e-4, 1e-3, 1e-2, 3e-2, 0.1] {
+                for shape in [[1.0, 0.8, 0.0], [1.0, -1.5, 0.3], [0.2, 1.0, -0.4]] {
+                    let strain = shape.map(|v| v * scale);
+                    let (r, x, n) = law.solve(&LawInput {
+                        strain,
+                        time: 1000.0,
+                        history: &h,
+                    });
+                    assert!(n <= 20, "{n} evaluations for ε = {strain:?}");
+                    let x_back = (sigma_eff(&r.stress) - law.sigma0).max(0.0);
+                    assert!(
+                        (x_back - x).abs() <= 1e-9 * (1.0 + x),
+                        "x = {x}, from the stress {x_back}"
+                    );
+                }
+            }
         }
     }
 }
