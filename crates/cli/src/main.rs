@@ -23,6 +23,10 @@ enum Command {
     Materials(cmd::materials::MaterialsCommand),
     /// Closed-form geometry and clefting criteria of a design file.
     Design(cmd::design::DesignArgs),
+    /// What a run file holds: frames, final energies, intersections of the last frame.
+    Inspect(cmd::inspect::InspectArgs),
+    /// Write the frames of a run file as a VTU series (.vtu + .pvd) for ParaView.
+    ExportVtk(cmd::inspect::ExportVtkArgs),
 }
 
 fn main() {
@@ -30,6 +34,8 @@ fn main() {
     let result = match cli.command {
         Command::Materials(c) => cmd::materials::run(c),
         Command::Design(a) => cmd::design::run(a),
+        Command::Inspect(a) => cmd::inspect::run_inspect(a),
+        Command::ExportVtk(a) => cmd::inspect::run_export_vtk(a),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

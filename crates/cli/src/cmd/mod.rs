@@ -1,3 +1,4 @@
 //! One module per subcommand.
 pub mod design;
+pub mod inspect;
 pub mod materials;

@@ -1,0 +1,139 @@
+//! `cleft inspect` and `cleft export-vtk` on run files written by the record crate: frame count,
+//! final energies, the intersection count of the last frame (a planted crossing pair is found, a
+//! separated mesh has none), and bad input exits with code 2.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use cleft_record::{Energies, Frame, McapOptions, McapRecorder, Topology};
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cleft-inspect-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Two triangles sharing no node: the second crosses the first when `cross`, else lies 1 m above.
+fn write_two_triangles(path: &Path, cross: bool, frames: u64) {
+    let tris = vec![[0u32, 1, 2], [3, 4, 5]];
+    let topo = Topology {
+        n_nodes: 6,
+        triangles: &tris,
+        bars: &[],
+    };
+    let mut rec = McapRecorder::create(path, topo, McapOptions::default()).unwrap();
+    for f in 0..frames {
+        let z = if cross && f + 1 == frames { -0.5 } else { 1.0 };
+        let pos = vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.2, 0.2, z],
+            [0.2, 0.2, z + 1.0],
+            [0.3, 0.9, z + 0.5],
+        ];
+        let stress = vec![[1.0, 2.0, 0.0]; 2];
+        let state = vec![0u8; 2];
+        rec.write_frame(&Frame {
+            stress: &stress,
+            state: &state,
+            ..Frame::new(f as f64, f, &pos)
+        })
+        .unwrap();
+        rec.write_energies(&Energies {
+            time: f as f64,
+            step: f,
+            strain: 3.5,
+            ..Default::default()
+        })
+        .unwrap();
+    }
+    rec.finish().unwrap();
+}
+
+fn cleft() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_cleft"))
+}
+
+fn inspect_json(path: &Path) -> serde_json::Value {
+    let out = cleft()
+        .args(["inspect", "--json"])
+        .arg(path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn inspect_counts_frames_energies_and_intersections_of_the_last_frame() {
+    let dir = tmpdir("count");
+    let crossing = dir.join("crossing.mcap");
+    write_two_triangles(&crossing, true, 3);
+    let j = inspect_json(&crossing);
+    assert_eq!(j["frames"], 3);
+    assert_eq!(j["complete"], true);
+    assert_eq!(j["intersections"], 1);
+    assert_eq!(j["energies"]["strain"], 3.5);
+
+    let apart = dir.join("apart.mcap");
+    write_two_triangles(&apart, false, 2);
+    let j = inspect_json(&apart);
+    assert_eq!(j["frames"], 2);
+    assert_eq!(j["intersections"], 0);
+    // The table form runs too and names the count.
+    let out = cleft().arg("inspect").arg(&apart).output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stdout).contains("intersections 0"));
+}
+
+#[test]
+fn export_vtk_writes_every_frame_and_a_pvd() {
+    let dir = tmpdir("vtk");
+    let run = dir.join("run.mcap");
+    write_two_triangles(&run, false, 4);
+    let out_dir = dir.join("vtk");
+    let out = cleft()
+        .arg("export-vtk")
+        .arg(&run)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let vtus = std::fs::read_dir(&out_dir)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "vtu")
+        })
+        .count();
+    assert_eq!(vtus, 4);
+    let pvd = std::fs::read_to_string(out_dir.join("run.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 4);
+}
+
+#[test]
+fn bad_run_files_exit_with_code_2_naming_the_file() {
+    let dir = tmpdir("bad");
+    let missing = dir.join("missing.mcap");
+    let out = cleft().arg("inspect").arg(&missing).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("missing.mcap"));
+    let junk = dir.join("junk.mcap");
+    std::fs::write(&junk, b"not an mcap file").unwrap();
+    let out = cleft().arg("inspect").arg(&junk).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("junk.mcap"));
+}
