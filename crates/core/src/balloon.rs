@@ -56,7 +56,9 @@ pub fn balloon_model(design: &Design, mesh: BalloonMesh, opts: BalloonOptions) -
     }
     let share = mesh.tendon_share;
     let tendon = b.add_tendon(Tendon {
-        cable: Cable { ea: design.tendon.ea_n * share },
+        cable: Cable {
+            ea: design.tendon.ea_n * share,
+        },
         mass_per_length: design.tendon.mass_per_length_kg_m * share,
     });
     for (bar, l0) in mesh.bars.iter().zip(&mesh.bar_length) {
@@ -64,12 +66,33 @@ pub fn balloon_model(design: &Design, mesh: BalloonMesh, opts: BalloonOptions) -
     }
     let m = opts.fitting_mass_kg / mesh.copies as f64;
     let r2 = mesh.fitting_radius * mesh.fitting_radius;
-    let inertia = [[0.25 * m * r2, 0.0, 0.0], [0.0, 0.25 * m * r2, 0.0], [0.0, 0.0, 0.5 * m * r2]];
-    let bottom = b.add_body(RigidBody::new("bottom fitting", mesh.bottom_centre, m, inertia, mesh.bottom_rim.clone()));
-    let top = b.add_body(RigidBody::new("top fitting", mesh.top_centre, m, inertia, mesh.top_rim.clone()));
+    let inertia = [
+        [0.25 * m * r2, 0.0, 0.0],
+        [0.0, 0.25 * m * r2, 0.0],
+        [0.0, 0.0, 0.5 * m * r2],
+    ];
+    let bottom = b.add_body(RigidBody::new(
+        "bottom fitting",
+        mesh.bottom_centre,
+        m,
+        inertia,
+        mesh.bottom_rim.clone(),
+    ));
+    let top = b.add_body(RigidBody::new(
+        "top fitting",
+        mesh.top_centre,
+        m,
+        inertia,
+        mesh.top_rim.clone(),
+    ));
     b.add_node_set("bottom_rim", mesh.bottom_rim.clone());
     b.add_node_set("top_rim", mesh.top_rim.clone());
     b.add_node_set("seams", mesh.seam_nodes());
     let model = b.build()?;
-    Ok(Balloon { mesh, model, bottom: bottom as usize, top: top as usize })
+    Ok(Balloon {
+        mesh,
+        model,
+        bottom: bottom as usize,
+        top: top as usize,
+    })
 }

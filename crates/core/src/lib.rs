@@ -8,14 +8,18 @@ pub use cleft_materials as materials;
 pub use cleft_record as record;
 
 pub mod amplitude;
+pub mod balloon;
 pub mod cleft_test;
 pub mod constraint;
 pub mod element;
 pub mod error;
 pub mod external;
+pub mod loads;
+pub mod measure;
 pub mod model;
 pub mod observer;
 pub mod procedure;
+pub mod record_observer;
 pub mod rigid;
 pub mod solver;
 pub mod state;

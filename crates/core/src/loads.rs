@@ -44,14 +44,23 @@ pub struct HydrostaticPressure {
 
 impl HydrostaticPressure {
     /// Pressure on every film triangle of `mesh` and on both fitting discs (bodies `bottom`, `top`).
-    pub fn new(mesh: &BalloonMesh, bottom: usize, top: usize, dp_bottom: f64, gradient: f64) -> Self {
+    pub fn new(
+        mesh: &BalloonMesh,
+        bottom: usize,
+        top: usize,
+        dp_bottom: f64,
+        gradient: f64,
+    ) -> Self {
         HydrostaticPressure {
             dp_bottom,
             gradient,
             datum_body: bottom,
             film_active: vec![true; mesh.triangles.len()],
             off_below: None,
-            discs: vec![(bottom, mesh.fitting_fan(Fitting::Bottom)), (top, mesh.fitting_fan(Fitting::Top))],
+            discs: vec![
+                (bottom, mesh.fitting_fan(Fitting::Bottom)),
+                (top, mesh.fitting_fan(Fitting::Top)),
+            ],
             tri_force: vec![[0.0; 3]; mesh.triangles.len()],
         }
     }
@@ -85,14 +94,19 @@ impl HydrostaticPressure {
 fn area_vector(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
     let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
     let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-    [0.5 * (u[1] * v[2] - u[2] * v[1]), 0.5 * (u[2] * v[0] - u[0] * v[2]), 0.5 * (u[0] * v[1] - u[1] * v[0])]
+    [
+        0.5 * (u[1] * v[2] - u[2] * v[1]),
+        0.5 * (u[2] * v[0] - u[0] * v[2]),
+        0.5 * (u[0] * v[1] - u[1] * v[0]),
+    ]
 }
 
 /// `∫ φ n_z dA` over a triangle for `φ = p0 z + b(z²/2 − z_D z)`.
 #[inline]
 fn flux(az: f64, z: [f64; 3], p0: f64, b: f64, z_d: f64) -> f64 {
     let zm = (z[0] + z[1] + z[2]) / 3.0;
-    let z2 = (z[0] * z[0] + z[1] * z[1] + z[2] * z[2] + z[0] * z[1] + z[1] * z[2] + z[0] * z[2]) / 6.0;
+    let z2 =
+        (z[0] * z[0] + z[1] * z[1] + z[2] * z[2] + z[0] * z[1] + z[1] * z[2] + z[0] * z[2]) / 6.0;
     az * (p0 * zm + b * (0.5 * z2 - z_d * zm))
 }
 
@@ -101,7 +115,13 @@ impl ExternalLoad for HydrostaticPressure {
         "gas pressure"
     }
 
-    fn add_forces(&mut self, ctx: &LoadContext<'_>, x: &[[f64; 3]], f: &mut [[f64; 3]], body: &mut [BodyLoad]) {
+    fn add_forces(
+        &mut self,
+        ctx: &LoadContext<'_>,
+        x: &[[f64; 3]],
+        f: &mut [[f64; 3]],
+        body: &mut [BodyLoad],
+    ) {
         let z_d = ctx.bodies[self.datum_body].position[2];
         let factor = ctx.factor;
         let tris = &ctx.model.triangles.nodes;
@@ -142,7 +162,11 @@ impl ExternalLoad for HydrostaticPressure {
                 let p = self.pressure(factor, zc, z_d);
                 let av = area_vector(c, pa, pb);
                 let fr = [p * av[0], p * av[1], p * av[2]];
-                let arm = [(pa[0] + pb[0] - 2.0 * c[0]) / 3.0, (pa[1] + pb[1] - 2.0 * c[1]) / 3.0, (pa[2] + pb[2] - 2.0 * c[2]) / 3.0];
+                let arm = [
+                    (pa[0] + pb[0] - 2.0 * c[0]) / 3.0,
+                    (pa[1] + pb[1] - 2.0 * c[1]) / 3.0,
+                    (pa[2] + pb[2] - 2.0 * c[2]) / 3.0,
+                ];
                 for k in 0..3 {
                     force[k] += fr[k];
                 }

@@ -1,0 +1,48 @@
+//! Stress fields, tendon forces and strain energies.
+
+use crate::balloon::Balloon;
+use crate::solver::Simulation;
+use serde::Serialize;
+
+/// Strain energy of the whole hull (J), split film/tendon.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct StrainEnergy {
+    /// Film.
+    pub film_j: f64,
+    /// Tendons.
+    pub tendon_j: f64,
+    /// Sum.
+    pub total_j: f64,
+}
+
+/// Strain energy at the last force evaluation, scaled to the whole hull (a sector's bars carry
+/// half a tendon, so × copies counts every tendon once).
+pub fn strain_energy(b: &Balloon, sim: &Simulation) -> StrainEnergy {
+    let c = b.mesh.copies as f64;
+    let film_j = sim.fields.tri.iter().map(|t| t.energy).sum::<f64>() * c;
+    let tendon_j = sim.fields.bar.iter().map(|t| t.energy).sum::<f64>() * c;
+    StrainEnergy {
+        film_j,
+        tendon_j,
+        total_j: film_j + tendon_j,
+    }
+}
+
+/// True (Cauchy) stress per film triangle in the local meridional/hoop frame,
+/// `(σ_meridional, σ_hoop)` in Pa (the mesh's reference x axis is the meridian).
+pub fn stress_fields(sim: &Simulation) -> Vec<[f64; 2]> {
+    sim.element_stresses()
+        .iter()
+        .map(|s| [s.cauchy_local[0], s.cauchy_local[1]])
+        .collect()
+}
+
+/// Axial force (N) along every tendon, bottom to top, one value per bar; in a sector the
+/// half-tendon's force is doubled back to the whole tendon's.
+pub fn tendon_forces(b: &Balloon, sim: &Simulation) -> Vec<Vec<f64>> {
+    let mut per_seam = vec![Vec::new(); b.mesh.seams.len()];
+    for (i, bar) in sim.fields.bar.iter().enumerate() {
+        per_seam[b.mesh.bar_seam[i] as usize].push(bar.axial / b.mesh.tendon_share);
+    }
+    per_seam
+}

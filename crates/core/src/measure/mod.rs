@@ -1,0 +1,11 @@
+//! Global measures of a balloon state (PHYSICS.md §9): enclosed volume, height, largest radius,
+//! meridional/hoop stress fields, tendon forces, strain energy split film/tendon.
+//!
+//! All take the [`crate::balloon::Balloon`] and the current [`crate::State`]; figures for a
+//! half-lobe sector are scaled to the whole hull (× `mesh.copies`) where they are extensive.
+
+pub mod fields;
+pub mod shape;
+
+pub use fields::{StrainEnergy, strain_energy, stress_fields, tendon_forces};
+pub use shape::{Shape, enclosed_volume, shape};

@@ -1,0 +1,248 @@
+//! An [`Observer`] that records a run with `crates/record`: an MCAP file (hull scene coloured
+//! by the major principal stress by default, exact frames, energy and metric series) and a
+//! VTU/PVD series for ParaView. Frames are written at the solver's frame interval; energies at
+//! every frame too. Errors while writing are kept and returned by [`RecordObserver::finish`]
+//! (the solver loop is never interrupted by an I/O error). Call `finish(complete)` at the end:
+//! an interrupted or failed run is finalised as "incomplete" so the files stay readable.
+
+use std::path::{Path, PathBuf};
+
+use crate::error::{CoreError, Result};
+use crate::model::Model;
+use crate::observer::{Frame, Observer, StepInfo};
+use crate::record::{self, Field, McapOptions, McapRecorder, Topology, VtuSeries};
+use crate::solver::StepReport;
+
+/// Which files to write.
+#[derive(Clone, Debug)]
+pub struct RecordOptions {
+    /// Write `BASE.mcap`.
+    pub mcap: bool,
+    /// Write `BASE_NNNN.vtu` + `BASE.pvd`.
+    pub vtu: bool,
+    /// MCAP options (colouring, clock).
+    pub mcap_options: McapOptions,
+    /// Keep only every n-th frame for the VTU series (VTU frames are large).
+    pub vtu_every: usize,
+}
+
+impl Default for RecordOptions {
+    fn default() -> Self {
+        RecordOptions {
+            mcap: true,
+            vtu: true,
+            mcap_options: McapOptions::default(),
+            vtu_every: 1,
+        }
+    }
+}
+
+/// Records frames to MCAP and VTU.
+pub struct RecordObserver {
+    mcap: Option<McapRecorder>,
+    vtu: Option<VtuSeries>,
+    vtu_every: usize,
+    frames: u64,
+    stress: Vec<[f64; 3]>,
+    state: Vec<u8>,
+    bar_force: Vec<f64>,
+    sigma1: Vec<f64>,
+    error: Option<String>,
+    step_name: String,
+    stop: Option<Box<dyn FnMut() -> bool>>,
+}
+
+impl std::fmt::Debug for RecordObserver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RecordObserver")
+            .field("frames", &self.frames)
+            .field("error", &self.error)
+            .finish()
+    }
+}
+
+fn out_err(e: record::RecordError) -> CoreError {
+    CoreError::Output(e.to_string())
+}
+
+impl RecordObserver {
+    /// Create the files `dir/base.mcap` and `dir/base_*.vtu`, `dir/base.pvd`.
+    pub fn create(dir: &Path, base: &str, model: &Model, opts: RecordOptions) -> Result<Self> {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| CoreError::Output(format!("{}: {e}", dir.display())))?;
+        let bars = model.bars.nodes.clone();
+        let topo = Topology {
+            n_nodes: model.n_nodes(),
+            triangles: &model.triangles.nodes,
+            bars: &bars,
+        };
+        let mcap = if opts.mcap {
+            Some(
+                McapRecorder::create(
+                    dir.join(format!("{base}.mcap")),
+                    topo,
+                    opts.mcap_options.clone(),
+                )
+                .map_err(out_err)?,
+            )
+        } else {
+            None
+        };
+        let vtu = if opts.vtu {
+            Some(VtuSeries::create(dir, base, topo).map_err(out_err)?)
+        } else {
+            None
+        };
+        Ok(RecordObserver {
+            mcap,
+            vtu,
+            vtu_every: opts.vtu_every.max(1),
+            frames: 0,
+            stress: vec![[0.0; 3]; model.n_triangles()],
+            state: vec![0; model.n_triangles()],
+            bar_force: vec![0.0; model.n_bars()],
+            sigma1: vec![0.0; model.n_triangles()],
+            error: None,
+            step_name: String::new(),
+            stop: None,
+        })
+    }
+
+    /// Also poll this function in `should_stop` (e.g. a Ctrl-C flag).
+    pub fn with_stop(mut self, f: impl FnMut() -> bool + 'static) -> Self {
+        self.stop = Some(Box::new(f));
+        self
+    }
+
+    /// Frames written so far.
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+
+    /// Add a metric series sample (`/metrics`).
+    pub fn metrics(&mut self, time: f64, step: u64, values: &[(&str, f64)]) {
+        if let Some(m) = &mut self.mcap
+            && let Err(e) = m.write_metrics(time, step, values)
+        {
+            self.error.get_or_insert(e.to_string());
+        }
+    }
+
+    /// Put a key/value into the MCAP summary record.
+    pub fn summary(&mut self, key: &str, value: &str) {
+        if let Some(m) = &mut self.mcap {
+            m.set_summary(key, value);
+        }
+    }
+
+    /// Finalise the files; `complete = false` marks the MCAP summary incomplete (interrupted
+    /// or failed run). Returns the paths written, or the first write error.
+    pub fn finish(self, complete: bool, reason: &str) -> Result<Vec<PathBuf>> {
+        let mut paths = Vec::new();
+        if let Some(m) = self.mcap {
+            let p = m.path().to_path_buf();
+            if complete {
+                m.finish()
+            } else {
+                m.finish_incomplete(reason)
+            }
+            .map_err(out_err)?;
+            paths.push(p);
+        }
+        if let Some(v) = self.vtu {
+            paths.push(v.finish().map_err(out_err)?);
+        }
+        if let Some(e) = self.error {
+            return Err(CoreError::Output(e));
+        }
+        Ok(paths)
+    }
+}
+
+impl Observer for RecordObserver {
+    fn on_step_start(&mut self, info: &StepInfo<'_>) {
+        self.step_name = info.name.to_string();
+    }
+
+    fn on_frame(&mut self, f: &Frame<'_>) {
+        for (i, o) in f.fields.tri.iter().enumerate() {
+            self.stress[i] = o.stress;
+            self.state[i] = o.state as u8;
+            self.sigma1[i] = crate::element::stress::principal(o.stress)[0];
+        }
+        for (i, o) in f.fields.bar.iter().enumerate() {
+            self.bar_force[i] = o.axial;
+        }
+        let step = self.frames;
+        if let Some(m) = &mut self.mcap {
+            let frame = record::Frame {
+                stress: &self.stress,
+                state: &self.state,
+                bar_force: &self.bar_force,
+                ..record::Frame::new(f.time, step, &f.state.x)
+            };
+            let en = record::Energies {
+                time: f.time,
+                step,
+                kinetic: f.energies.kinetic,
+                strain: f.energies.strain(),
+                viscous: f.energies.viscous,
+                external_work: f.energies.external_work,
+                balance: f.energies.balance,
+            };
+            let r = m.write_frame(&frame).and_then(|_| m.write_energies(&en));
+            let r = r.and_then(|_| match f.residual {
+                Some(res) => m.write_metrics(
+                    f.time,
+                    step,
+                    &[("residual", res), ("iteration", f.iteration as f64)],
+                ),
+                None => Ok(()),
+            });
+            if let Err(e) = r {
+                self.error.get_or_insert(e.to_string());
+            }
+        }
+        if let Some(v) = &mut self.vtu
+            && self.frames % self.vtu_every as u64 == 0
+        {
+            let film = [
+                Field::triple("pk2_stress", &self.stress),
+                Field::scalar("sigma1", &self.sigma1),
+                Field::u8("state", &self.state),
+            ];
+            let bars = [Field::scalar("axial_force", &self.bar_force)];
+            if let Err(e) = v.write_frame(
+                f.time,
+                step,
+                &f.state.x,
+                &[],
+                &film,
+                if self.bar_force.is_empty() {
+                    &[]
+                } else {
+                    &bars
+                },
+            ) {
+                self.error.get_or_insert(e.to_string());
+            }
+        }
+        self.frames += 1;
+    }
+
+    fn on_step_end(&mut self, report: &StepReport) {
+        if let Some(m) = &mut self.mcap {
+            m.set_summary(
+                format!("step.{}", report.name),
+                format!(
+                    "{} iterations, converged {}",
+                    report.iterations, report.converged
+                ),
+            );
+        }
+    }
+
+    fn should_stop(&mut self) -> bool {
+        self.stop.as_mut().map(|f| f()).unwrap_or(false)
+    }
+}
