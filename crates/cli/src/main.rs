@@ -5,6 +5,7 @@
 
 mod cmd;
 mod error;
+mod progress;
 
 use clap::{Parser, Subcommand};
 
@@ -27,6 +28,8 @@ enum Command {
     Inspect(cmd::inspect::InspectArgs),
     /// Write the frames of a run file as a VTU series (.vtu + .pvd) for ParaView.
     ExportVtk(cmd::inspect::ExportVtkArgs),
+    /// The membrane shear benchmark (isotropic Wong–Pellegrino or SF420), explicit or quasi-static.
+    Shear(cmd::shear::ShearArgs),
 }
 
 fn main() {
@@ -36,6 +39,7 @@ fn main() {
         Command::Design(a) => cmd::design::run(a),
         Command::Inspect(a) => cmd::inspect::run_inspect(a),
         Command::ExportVtk(a) => cmd::inspect::run_export_vtk(a),
+        Command::Shear(a) => cmd::shear::run(a),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

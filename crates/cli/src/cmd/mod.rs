@@ -2,3 +2,4 @@
 pub mod design;
 pub mod inspect;
 pub mod materials;
+pub mod shear;
