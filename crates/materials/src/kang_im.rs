@@ -36,11 +36,6 @@ pub const CONTRACTION_SLACK: f64 = 1e-12;
 /// Iteration cap of one regula falsi refinement (Illinois converges superlinearly; ~10 are used).
 pub const MAX_ITERATIONS: usize = 100;
 
-const COS_PI_10: f64 = 0.9510565162951535;
-const SIN_PI_10: f64 = 0.3090169943749474;
-const COS_PI_50: f64 = 0.9980267284282716;
-const SIN_PI_50: f64 = 0.06279051952931337;
-
 /// A wrinkled (uniaxial) stress found by Kang–Im.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Wrinkle {
