@@ -23,6 +23,7 @@ pub mod record_observer;
 pub mod rigid;
 pub mod solver;
 pub mod state;
+pub mod summary;
 
 pub use amplitude::{Amplitude, smooth_step};
 pub use constraint::{Constraints, DofConstraint, DofMotion, PlaneConstraint};

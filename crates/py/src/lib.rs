@@ -3,11 +3,16 @@
 
 use pyo3::prelude::*;
 
+mod convert;
+mod errors;
 mod materials;
+mod observer;
+mod procedures;
 
 #[pymodule]
 fn _cleft(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     materials::register(m)?;
+    procedures::register(m)?;
     Ok(())
 }

@@ -1,0 +1,137 @@
+"""The simulation procedures: :func:`shear` (and, as the solver gains them, the inflation and
+clefting tests). Each runs the Rust solver with the GIL released and returns a result object:
+``summary`` (a dict with the same keys as the CLI's ``--json``) and numpy arrays handed over by
+the native layer without copies.
+
+Progress: ``progress`` is called with a dict ``{"event", "step", "step_index", "method",
+"iteration", "fraction", "time", "residual", "strain_energy", "kinetic_energy"}`` at each step
+start and end and about every 1% of an explicit step (every 200 iterations of a quasi-static
+relaxation); ``event`` is ``"step_start"``, ``"progress"`` or ``"step_end"``, ``fraction`` the
+progress through the step in [0, 1]; ``residual`` (relative out-of-balance force) and the energies
+are ``None`` until the solver has reported them.
+
+Stopping: an exception raised by the callback, or Ctrl-C (``KeyboardInterrupt``), stops the
+solver at its next check; files being written are finalised and marked incomplete, and the
+exception is raised from the call once the solver has returned.
+
+Errors (:mod:`cleft.errors`): bad arguments raise :class:`cleft.InputError` naming the field;
+a diverged or non-converged solve :class:`cleft.DivergedError`.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Optional, Union
+
+import numpy as np
+
+from . import _cleft
+
+__all__ = ["ShearResult", "shear"]
+
+Progress = Callable[[Dict[str, Any]], Any]
+
+
+def _data_dir() -> Optional[Path]:
+    """The data folder: ``$CLEFT_DATA`` if set, else ``data/`` of the source tree this package
+    was installed from (``maturin develop`` / an editable install)."""
+    env = os.environ.get("CLEFT_DATA")
+    if env:
+        return Path(env)
+    here = Path(__file__).resolve()
+    for parent in here.parents:
+        if (parent / "data" / "sf420_shear_tests.csv").is_file():
+            return parent / "data"
+    return None
+
+
+@dataclass(frozen=True, repr=False)
+class ShearResult:
+    """A shear test (PROCEDURES.md §1).
+
+    ``summary``: the keys of ``cleft shear --json`` (``sigma1_mid_MPa`` — mean major principal
+    PK2 stress along the mid-height line over the central third —, ``stress_measure``,
+    ``sigma1_exact_MPa``, ``sigma2_min_MPa``, ``wrinkle_angle_mid_deg``, ``strain_energy_mJ``,
+    ``shear_force_N``, ``shear_force_end_of_ramp_N``, ``n_triangles``, ``wall_s``, …).
+
+    Arrays (final state; ``n`` nodes, ``m`` triangles): ``reference_positions``, ``positions``
+    (n, 3) m; ``triangles`` (m, 3) uint32; ``stress_pk2`` (m, 3) ``(S11, S22, S12)`` Pa in
+    material axes; ``principal_pk2`` (m, 2) ``(S_I, S_II)`` Pa; ``stress_cauchy_local`` (m, 3) Pa
+    in the element's local frame; ``state`` (m,) uint8 (0 taut, 1 wrinkled, 2 slack); ``angle``
+    (m,) rad, major stress / wrinkle direction from material axis 1. ``history``: arrays
+    ``time``, ``displacement``, ``shear_force``, ``strain_energy``, ``kinetic_energy`` at every
+    frame. ``segments``: strain energy and shear force at the end of each segment (``ramp``,
+    ``hold``, ``unload``). ``corners``: per corner (bottom-left, bottom-right, top-right,
+    top-left) the triangles touching it, how many are slack and their largest major PK2 stress
+    (Pa). ``files``: what was written to ``out``. ``progress_calls``: how often the callback ran.
+    """
+
+    summary: Dict[str, Any]
+    reference_positions: np.ndarray
+    positions: np.ndarray
+    triangles: np.ndarray
+    stress_pk2: np.ndarray
+    principal_pk2: np.ndarray
+    stress_cauchy_local: np.ndarray
+    state: np.ndarray
+    angle: np.ndarray
+    history: Dict[str, np.ndarray]
+    segments: Dict[str, Dict[str, float]]
+    corners: List[Dict[str, Any]]
+    out: Optional[Path] = None
+    files: List[Path] = field(default_factory=list)
+    progress_calls: int = 0
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The summary (a copy), e.g. one row of a table."""
+        return dict(self.summary)
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return (
+            f"ShearResult({s.get('material')}, {s.get('method')}, "
+            f"n_triangles={s.get('n_triangles')}, sigma1_mid_MPa={s.get('sigma1_mid_MPa'):.4g})"
+        )
+
+
+def shear(
+    material: str = "isotropic",
+    test: Optional[str] = None,
+    increments: int = 2,
+    method: str = "quasi-static",
+    triangles: int = 2000,
+    out: Optional[Union[str, Path]] = None,
+    progress: Optional[Progress] = None,
+    *,
+    tests_file: Optional[Union[str, Path]] = None,
+) -> ShearResult:
+    """Run the membrane shear test (PROCEDURES.md §1); the same run as ``cleft shear`` with the
+    same arguments and defaults, and ``summary`` equal to its ``--json`` output.
+
+    ``material``: ``"isotropic"`` (the Wong–Pellegrino sheet) or ``"sf420"``. ``test``: a test
+    of ``data/sf420_shear_tests.csv`` (SF420 only; default ``"b"``). ``increments``:
+    pseudoelastic increments per loading ramp, 1–3 (SF420; the isotropic law has none).
+    ``method``: ``"quasi-static"`` or ``"explicit"``. ``triangles``: approximate mesh size
+    (4 … 5 000 000). ``out``: a folder that receives ``shear.mcap``, the VTU series
+    ``shear_*.vtu`` + ``shear.pvd`` and ``force_history.csv`` (an interrupted run leaves them
+    finalised, the MCAP marked ``complete = "false"``). ``progress``: a callback, see the module
+    docs. ``tests_file``: another SF420 tests table (default: ``$CLEFT_DATA`` or the source
+    tree's ``data/``).
+    """
+    if tests_file is None:
+        data = _data_dir()
+        tests_file = data / "sf420_shear_tests.csv" if data is not None else None
+    raw = _cleft.shear(
+        material,
+        test,
+        increments,
+        method,
+        triangles,
+        None if out is None else str(out),
+        progress,
+        None if tests_file is None else str(tests_file),
+    )
+    files = [Path(p) for p in raw.pop("files")]
+    return ShearResult(out=None if out is None else Path(out), files=files, **raw)

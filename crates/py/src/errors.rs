@@ -1,0 +1,92 @@
+//! Rust errors → the one Python exception hierarchy of `cleft/errors.py`.
+//!
+//! The classes are defined in Python (`cleft.errors`: `CleftError`, `InputError` (also a
+//! `ValueError`), `DivergedError`, `InterruptedRun`) and imported here, so `cleft.InputError` is
+//! the same class whether pure Python or the native layer raised it. The mapping:
+//!
+//! | core error                                                   | Python            |
+//! | ------------------------------------------------------------ | ----------------- |
+//! | `BadParameter`, `BadNode`, `BadReference`, `Degenerate*`,    | `InputError`      |
+//! | `UnknownSet`, `ConflictingConstraint`, `MasslessNode`, `Input` | (field / path set) |
+//! | `Diverged`, `NotConverged`                                   | `DivergedError`   |
+//! | `Interrupted`                                                | `InterruptedRun`  |
+//! | `Output`                                                     | `CleftError`      |
+//! | geometry `DesignError`                                       | `InputError`      |
+
+use cleft_core::CoreError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Instantiate `cleft.errors.<class>(message, **kwargs)`. If the Python package cannot be
+/// imported (the native module used on its own), fall back to a builtin exception so the
+/// message is never lost.
+fn make(py: Python<'_>, class: &str, message: String, kwargs: &[(&str, Option<String>)]) -> PyErr {
+    let build = || -> PyResult<PyErr> {
+        let cls = py.import("cleft.errors")?.getattr(class)?;
+        let kw = PyDict::new(py);
+        for (k, v) in kwargs {
+            kw.set_item(*k, v.as_deref())?;
+        }
+        let obj = cls.call((message.clone(),), Some(&kw))?;
+        Ok(PyErr::from_value(obj))
+    };
+    build().unwrap_or_else(|_| match class {
+        "InputError" => pyo3::exceptions::PyValueError::new_err(message),
+        _ => pyo3::exceptions::PyRuntimeError::new_err(message),
+    })
+}
+
+/// `cleft.InputError(message, field=..., path=...)`: the message names the field itself (the
+/// Python class prefixes `path: field `name`: `).
+pub fn input(py: Python<'_>, field: Option<&str>, path: Option<&str>, message: String) -> PyErr {
+    make(
+        py,
+        "InputError",
+        message,
+        &[
+            ("field", field.map(str::to_owned)),
+            ("path", path.map(str::to_owned)),
+        ],
+    )
+}
+
+/// `cleft.DivergedError(message)`.
+pub fn diverged(py: Python<'_>, message: String) -> PyErr {
+    make(py, "DivergedError", message, &[])
+}
+
+/// `cleft.InterruptedRun(message, path=...)`.
+pub fn interrupted(py: Python<'_>, message: String, path: Option<&str>) -> PyErr {
+    make(
+        py,
+        "InterruptedRun",
+        message,
+        &[("path", path.map(str::to_owned))],
+    )
+}
+
+/// `cleft.CleftError(message)`.
+pub fn other(py: Python<'_>, message: String) -> PyErr {
+    make(py, "CleftError", message, &[])
+}
+
+/// Map a core error. Input errors keep the core's message (it names the index or field and says
+/// how to fix it); `field` is set where the variant carries one.
+pub fn core(py: Python<'_>, err: CoreError) -> PyErr {
+    let msg = err.to_string();
+    match &err {
+        CoreError::BadParameter { field, .. } => input(py, Some(field), None, msg),
+        // the Display form starts with the file; pass it as `path` without repeating it
+        CoreError::Input { file, message } => input(py, None, Some(file), message.clone()),
+        CoreError::DegenerateTriangle { .. }
+        | CoreError::DegenerateBar { .. }
+        | CoreError::BadNode { .. }
+        | CoreError::BadReference { .. }
+        | CoreError::UnknownSet { .. }
+        | CoreError::ConflictingConstraint { .. }
+        | CoreError::MasslessNode { .. } => input(py, None, None, msg),
+        CoreError::Diverged { .. } | CoreError::NotConverged { .. } => diverged(py, msg),
+        CoreError::Interrupted { .. } => interrupted(py, msg, None),
+        CoreError::Output(_) => other(py, msg),
+    }
+}
