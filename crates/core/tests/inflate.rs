@@ -1,0 +1,140 @@
+//! Symmetric inflation (PROCEDURES.md §2) of the 48-lobe test balloon (data/designs/test-48.toml):
+//! the full hull and the half-lobe sector agree, the hull result is cyclically symmetric, and it
+//! stays put over three constant-load restarts. Coarse meshes so CI stays quick.
+
+use cleft_core::NoObserver;
+use cleft_core::geometry::{Design, Resolution};
+use cleft_core::loads::HydrostaticPressure;
+use cleft_core::procedure::inflate::{InflateConfig, Symmetry, inflate, prepare};
+use cleft_core::{Amplitude, external::LoadContext};
+use std::path::PathBuf;
+
+fn test48() -> Design {
+    Design::load(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data/designs/test-48.toml"))
+        .unwrap()
+}
+
+#[test]
+fn test48_hull_matches_sector_is_cyclic_and_stays_put_over_three_constant_load_steps() {
+    let d = test48();
+    let res = Resolution::new(12, 2).unwrap();
+    let mut cfg = InflateConfig::for_design(&d, res, Symmetry::FullHull);
+    cfg.hold_steps = 3;
+    let hull = inflate(&d, &cfg, &mut NoObserver).unwrap();
+    let s = &hull.summary;
+    assert!(s.converged, "{s:?}");
+    assert_eq!(s.steps.len(), 5);
+    // it inflated: volume above the unstrained lobed volume under 10 Pa, tendons in tension
+    let v0 = hull.balloon.mesh.initial_volume();
+    assert!(
+        s.steps[0].volume_m3 > v0,
+        "{} vs unstrained {v0}",
+        s.steps[0].volume_m3
+    );
+    assert!(s.equator_tendon_force_n > 0.0);
+    // stays put: the three restarts change the volume by < 1e-9 relative and move no node far
+    let after_gradient = s.steps[1].volume_m3;
+    for h in &s.steps[2..] {
+        assert!(h.converged);
+        assert!((h.volume_m3 / after_gradient - 1.0).abs() < 1e-9, "{h:?}");
+    }
+    // cyclic symmetry: lobe k rotated back by 2πk/n matches lobe 0 to 1e-6 of the radius
+    let m = &hull.balloon.mesh;
+    let x = &hull.sim.state.x;
+    let theta = 2.0 * std::f64::consts::PI / d.lobes as f64;
+    let per = 2 * m.half_lobe_intervals;
+    let mut worst: f64 = 0.0;
+    for (n, p) in x.iter().enumerate() {
+        let (l, base) = (m.node_lobe[n] as usize, n - m.node_lobe[n] as usize * per);
+        let (sn, cs) = (-(l as f64) * theta).sin_cos();
+        let q = [cs * p[0] - sn * p[1], sn * p[0] + cs * p[1], p[2]];
+        let r = x[base];
+        worst = worst
+            .max(((q[0] - r[0]).powi(2) + (q[1] - r[1]).powi(2) + (q[2] - r[2]).powi(2)).sqrt());
+    }
+    assert!(worst < 1e-6 * d.curve.radius, "cyclic asymmetry {worst} m");
+    // the sector gives the same volume (1e-4) and, replicated, the same shape
+    let cfg_s = InflateConfig {
+        symmetry: Symmetry::HalfLobeSector,
+        hold_steps: 0,
+        ..cfg.clone()
+    };
+    let sec = inflate(&d, &cfg_s, &mut NoObserver).unwrap();
+    assert!(sec.summary.converged);
+    let (vh, vs) = (s.shape.volume_m3, sec.summary.shape.volume_m3);
+    assert!((vs / vh - 1.0).abs() < 1e-4, "sector {vs} vs hull {vh}");
+    let (eh, es) = (s.strain.total_j, sec.summary.strain.total_j);
+    assert!(
+        (es / eh - 1.0).abs() < 1e-3,
+        "strain energy sector {es} vs hull {eh}"
+    );
+    let rep = sec.hull_positions();
+    let dmax = rep
+        .iter()
+        .zip(x)
+        .map(|(a, b)| {
+            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+        })
+        .fold(0.0, f64::max);
+    assert!(
+        dmax < 1e-4 * d.curve.radius,
+        "replicated sector differs from hull by {dmax} m"
+    );
+}
+
+#[test]
+fn closed_hull_pressure_has_zero_resultant_and_the_hydrostatic_potential() {
+    // A closed hull under uniform pressure: the resultant of the pressure on film + discs is zero
+    // (Σ p·a over a closed surface vanishes) — an independent check of the disc fans' orientation.
+    let d = test48();
+    let cfg = InflateConfig::for_design(&d, Resolution::new(8, 2).unwrap(), Symmetry::FullHull);
+    let (b, sim, _) = prepare(&d, &cfg).unwrap();
+    let mut p = HydrostaticPressure::new(&b.mesh, b.bottom, b.top, 10.0, 0.0);
+    let mut f = vec![[0.0; 3]; b.model.n_nodes()];
+    let mut body = vec![Default::default(); b.model.bodies.len()];
+    let ctx = LoadContext {
+        model: &b.model,
+        time: 0.0,
+        factor: Amplitude::Constant(1.0).value(0.0),
+        bodies: &sim.state.bodies,
+    };
+    use cleft_core::ExternalLoad;
+    p.add_forces(&ctx, &sim.state.x, &mut f, &mut body);
+    let mut total = [0.0; 3];
+    for fi in &f {
+        for k in 0..3 {
+            total[k] += fi[k];
+        }
+    }
+    for bl in &body {
+        let bl: &cleft_core::rigid::BodyLoad = bl;
+        for k in 0..3 {
+            total[k] += bl.force[k];
+        }
+    }
+    let scale = 10.0 * b.mesh.reference_area();
+    for k in 0..3 {
+        assert!(total[k].abs() < 1e-12 * scale, "resultant {total:?}");
+    }
+    // and the potential is −Δp·V for a uniform pressure
+    let v = b
+        .mesh
+        .enclosed_volume(&sim.state.x, b.mesh.bottom_centre, b.mesh.top_centre);
+    let pot = p.potential(&ctx, &sim.state.x).unwrap();
+    assert!(
+        (pot / (-10.0 * v) - 1.0).abs() < 1e-12,
+        "{pot} vs {}",
+        -10.0 * v
+    );
+    // with a gradient b = 1: −Π = ∫(z − z_D) dV = V·(z̄ − z_D), and the mesh is mirror-symmetric
+    // about the equator, so its centroid is midway between the fitting centres
+    let g = HydrostaticPressure::new(&b.mesh, b.bottom, b.top, 0.0, 1.0);
+    let pg = -g.potential(&ctx, &sim.state.x).unwrap();
+    let zd = b.mesh.bottom_centre[2];
+    let zmid = 0.5 * (b.mesh.bottom_centre[2] + b.mesh.top_centre[2]);
+    assert!(
+        (pg / (v * (zmid - zd)) - 1.0).abs() < 1e-10,
+        "{pg} vs {}",
+        v * (zmid - zd)
+    );
+}
