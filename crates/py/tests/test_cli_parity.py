@@ -1,0 +1,84 @@
+"""The same scenario through the CLI (``cleft shear ... --json``) and through Python
+(``cleft.shear(...).summary``) gives identical summaries: the same keys and the same values, bit
+for bit, except the wall-clock timing ``wall_s``. Both doors build the summary with the core's
+``ShearResult::summary``; the solver is deterministic (the same bits for any thread count and
+build profile), so any difference is a difference in what the two doors run.
+
+The binary is ``$CLEFT_BIN`` (``scripts/test-all`` sets it), default ``target/release/cleft``;
+it is built with ``cargo build --release -p cleft-cli`` if missing.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+import cleft
+
+ROOT = Path(__file__).resolve().parents[3]
+TIMINGS = {"wall_s"}
+
+
+@pytest.fixture(scope="module")
+def cli() -> Path:
+    exe = Path(os.environ.get("CLEFT_BIN", ROOT / "target" / "release" / "cleft"))
+    if not exe.is_file():
+        subprocess.run(
+            ["cargo", "build", "--release", "-p", "cleft-cli"], cwd=ROOT, check=True
+        )
+    assert exe.is_file(), f"{exe} was not built"
+    return exe
+
+
+def cli_summary(exe: Path, args: list[str], cwd: Path) -> dict:
+    p = subprocess.run(
+        [str(exe), "shear", *args, "--json"], cwd=cwd, capture_output=True, text=True
+    )
+    assert p.returncode == 0, p.stderr
+    return json.loads(p.stdout)
+
+
+def assert_identical(a: dict, b: dict) -> None:
+    assert set(a) == set(b), f"keys differ: {set(a) ^ set(b)}"
+    for k in sorted(set(a) - TIMINGS):
+        assert a[k] == b[k], f"{k}: CLI {a[k]!r} vs Python {b[k]!r}"
+
+
+@pytest.mark.parametrize(
+    "args, kwargs",
+    [
+        (
+            ["--material", "isotropic", "--method", "quasi-static", "--triangles", "600"],
+            dict(material="isotropic", method="quasi-static", triangles=600),
+        ),
+        (
+            ["--material", "isotropic", "--method", "explicit", "--triangles", "200"],
+            dict(material="isotropic", method="explicit", triangles=200),
+        ),
+        (
+            ["--material", "sf420", "--test", "b", "--increments", "1",
+             "--method", "quasi-static", "--triangles", "64"],
+            dict(material="sf420", test="b", increments=1, method="quasi-static", triangles=64),
+        ),
+    ],
+    ids=["isotropic-quasi-static", "isotropic-explicit", "sf420-b-1"],
+)
+def test_cli_and_python_give_identical_summaries(cli, args, kwargs, tmp_path):
+    # run the CLI from the repository root, where it finds data/sf420_shear_tests.csv
+    a = cli_summary(cli, args, ROOT)
+    b = cleft.shear(**kwargs).summary
+    assert_identical(a, b)
+    # and the values are the physics, not just equal: the isotropic σ1 is the tension-field one
+    if kwargs["material"] == "isotropic":
+        assert b["sigma1_mid_MPa"] == pytest.approx(41.855, rel=5e-3)
+
+
+def test_defaults_are_the_same(cli, tmp_path):
+    # no method/increments/test flags: both doors must choose the same defaults
+    a = cli_summary(cli, ["--triangles", "200"], ROOT)
+    b = cleft.shear(triangles=200).summary
+    assert_identical(a, b)

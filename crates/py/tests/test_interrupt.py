@@ -1,0 +1,72 @@
+"""Ctrl-C during a run: KeyboardInterrupt reaches the caller after the solver has returned, and
+the output folder holds a valid, finalised MCAP file whose summary says the run is incomplete.
+
+Two ways in: a progress callback that raises KeyboardInterrupt (what a Ctrl-C inside the
+callback looks like), and a real SIGINT sent to the process while the solver runs with the GIL
+released (Python's handler only sets a flag; the observer's ``py.check_signals()`` raises it).
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+
+import pytest
+
+import cleft
+
+
+def _assert_incomplete_run(folder):
+    path = folder / "shear.mcap"
+    assert path.is_file(), sorted(p.name for p in folder.iterdir())
+    assert not (folder / "shear.mcap.partial").exists()
+    run = cleft.read_run(path)  # a valid MCAP: summary section and footer present
+    assert run.summary["complete"] == "false"
+    assert run.summary["reason"] == "interrupted"
+    assert run.complete is False
+    assert run.summary["n_triangles"] == str(len(run.triangles))
+    return run
+
+
+def test_keyboard_interrupt_from_callback_leaves_incomplete_mcap(tmp_path):
+    seen = []
+
+    def ctrl_c(d):
+        seen.append(d)
+        # halfway through the hold step: several frames are already on file
+        if d["step"] == "hold" and d["fraction"] >= 0.5:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        cleft.shear(triangles=200, method="explicit", out=tmp_path, progress=ctrl_c)
+    run = _assert_incomplete_run(tmp_path)
+    assert run.n_frames > 0
+    # the recorded frames stop where the run was interrupted (hold ends at t = 5 s)
+    assert 2.5 < run.times[-1] < 5.0
+    # no force history for an incomplete run (it is written only for a finished one)
+    assert not (tmp_path / "force_history.csv").exists()
+    assert seen[-1]["step"] == "hold" and seen[-1]["event"] == "progress"
+
+
+def test_sigint_while_solving_raises_keyboard_interrupt(tmp_path):
+    # a run of a few seconds (2 000 triangles explicit); SIGINT arrives while it steps
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            cleft.shear(triangles=2000, method="explicit", out=tmp_path)
+    finally:
+        timer.cancel()
+    _assert_incomplete_run(tmp_path)
+
+
+def test_finished_run_is_complete(tmp_path):
+    r = cleft.shear(triangles=200, out=tmp_path)
+    run = cleft.read_run(tmp_path / "shear.mcap")
+    assert run.complete and run.summary["complete"] == "true"
+    assert float(run.summary["sigma1_mid_MPa"]) == pytest.approx(r.summary["sigma1_mid_MPa"], rel=1e-12)
+    assert {p.name for p in r.files} == {"shear.mcap", "shear.pvd", "force_history.csv"}
+    rows = (tmp_path / "force_history.csv").read_text().splitlines()
+    assert rows[0].startswith("time_s,displacement_m,shear_force_N")
+    assert len(rows) - 1 == len(r.history["time"])

@@ -1,0 +1,144 @@
+"""cleft.shear through the native module: the Wong–Pellegrino reference value, the progress
+callback, exceptions out of the callback, bad input, arrays handed over without copies.
+
+Reference (REFERENCE.md, "Membrane in shear"): the exact tension-field major PK2 stress for
+δx = 3 mm on H = 128 mm, E = 3530 MPa is E·ε1 with ε1 = γ²/4 + √(γ⁴/16 + γ²/4), γ = δx/H:
+41.855 MPa — computed here independently of the solver.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import cleft
+
+# Coarse meshes: each run takes well under a second in the test build.
+COARSE = 600
+
+
+def exact_sigma1_mpa() -> float:
+    young, h, dx = 3530.0, 0.128, 3e-3
+    g = dx / h
+    e1 = g * g / 4 + math.sqrt(g**4 / 16 + g * g / 4)
+    return young * e1
+
+
+def test_exact_value_is_the_reference():
+    assert exact_sigma1_mpa() == pytest.approx(41.855, abs=5e-4)
+
+
+@pytest.mark.parametrize("method", ["quasi-static", "explicit"])
+def test_isotropic_shear_sigma1_matches_tension_field(method):
+    r = cleft.shear("isotropic", method=method, triangles=COARSE)
+    s = r.summary
+    assert s["stress_measure"] == "PK2"
+    assert s["sigma1_mid_MPa"] == pytest.approx(exact_sigma1_mpa(), rel=5e-3)
+    assert s["sigma1_exact_MPa"] == pytest.approx(41.855, abs=5e-4)
+    # the tension field: wrinkle direction 45° ± 1° (REFERENCE.md), no compression
+    assert s["wrinkle_angle_mid_deg"] == pytest.approx(45.0, abs=1.0)
+    assert s["sigma2_min_MPa"] >= -1e-3 * s["sigma1_mid_MPa"]
+    # strain energy within the bounds of REFERENCE.md
+    assert 195.5 <= s["strain_energy_mJ"] <= 294.7
+
+
+def test_result_arrays():
+    r = cleft.shear(triangles=COARSE)
+    m = r.summary["n_triangles"]
+    n = r.positions.shape[0]
+    assert r.positions.shape == (n, 3) and r.reference_positions.shape == (n, 3)
+    assert r.triangles.shape == (m, 3) and r.triangles.dtype == np.uint32
+    assert r.triangles.max() == n - 1
+    assert r.stress_pk2.shape == (m, 3) and r.principal_pk2.shape == (m, 2)
+    assert r.stress_cauchy_local.shape == (m, 3)
+    assert r.state.shape == (m,) and r.state.dtype == np.uint8
+    assert np.bincount(r.state, minlength=3).tolist() == [
+        r.summary["n_taut"],
+        r.summary["n_wrinkled"],
+        r.summary["n_slack"],
+    ]
+    # the top edge moved by δx = 3 mm in +x (its prescribed motion), the bottom edge not at all
+    y0 = r.reference_positions[:, 1]
+    u = r.positions - r.reference_positions
+    top, bottom = np.isclose(y0, 0.128), np.isclose(y0, 0.0)
+    assert np.allclose(u[top, 0], 3e-3, rtol=0, atol=1e-12)
+    assert np.allclose(u[bottom], 0.0, atol=1e-15)
+    # principal PK2 values are the eigenvalues of (S11, S22, S12)
+    s11, s22, s12 = r.stress_pk2.T
+    c, rad = 0.5 * (s11 + s22), np.hypot(0.5 * (s11 - s22), s12)
+    assert np.allclose(r.principal_pk2[:, 0], c + rad, rtol=1e-12, atol=1e-6)
+    # the arrays are Rust buffers handed to numpy (owned by a Rust container, not copied)
+    for a in (r.positions, r.stress_pk2, r.state, r.history["shear_force"]):
+        assert not a.flags["OWNDATA"] and a.base is not None
+        assert type(a.base).__name__ == "PySliceContainer"
+    # one history sample per frame, ending at the final force
+    assert r.history["shear_force"][-1] == pytest.approx(r.summary["shear_force_N"], rel=1e-9)
+    assert set(r.segments["strain_energy"]) == {"ramp", "hold"}
+    assert [c["name"] for c in r.corners] == ["bottom-left", "bottom-right", "top-right", "top-left"]
+    assert r.to_dict() == r.summary and r.to_dict() is not r.summary
+
+
+def test_progress_callback_is_called():
+    seen = []
+    r = cleft.shear(triangles=COARSE, method="explicit", progress=seen.append)
+    assert len(seen) == r.progress_calls > 10
+    keys = {"event", "step", "step_index", "method", "iteration", "fraction", "time",
+            "residual", "strain_energy", "kinetic_energy"}
+    assert all(set(d) == keys for d in seen)
+    assert [d["step"] for d in seen if d["event"] == "step_start"] == ["ramp", "hold"]
+    ends = [d for d in seen if d["event"] == "step_end"]
+    assert [d["time"] for d in ends] == pytest.approx([2.5, 5.0])
+    assert all(0.0 <= d["fraction"] <= 1.0 for d in seen)
+    # time advances monotonically through the run
+    times = [d["time"] for d in seen]
+    assert all(b >= a for a, b in zip(times, times[1:]))
+    assert ends[-1]["strain_energy"] == pytest.approx(r.summary["strain_energy_mJ"] / 1e3, rel=1e-9)
+
+
+def test_exception_in_callback_propagates():
+    class Boom(RuntimeError):
+        pass
+
+    calls = []
+
+    def cb(d):
+        calls.append(d)
+        if d["event"] == "progress" and d["iteration"] > 0:
+            raise Boom("stop here")
+
+    with pytest.raises(Boom, match="stop here"):
+        cleft.shear(triangles=COARSE, method="explicit", progress=cb)
+    # the solver stopped at its next check: the callback was not called again
+    assert calls[-1]["event"] == "progress"
+    assert sum(1 for d in calls if d["event"] == "progress" and d["iteration"] > 0) == 1
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"triangles": 0}, "triangles"),
+        ({"triangles": -5}, "triangles"),
+        ({"material": "steel"}, "material"),
+        ({"method": "implicit"}, "method"),
+        ({"material": "sf420", "test": "z"}, "test"),
+        ({"material": "sf420", "increments": 7}, "increments"),
+    ],
+)
+def test_bad_input_raises_input_error_naming_the_field(kwargs, field):
+    with pytest.raises(cleft.InputError) as ei:
+        cleft.shear(**kwargs)
+    e = ei.value
+    assert isinstance(e, ValueError) and isinstance(e, cleft.CleftError)
+    assert e.field == field
+    assert f"`{field}`" in str(e)
+
+
+def test_bad_tests_file_names_the_file(tmp_path):
+    p = tmp_path / "tests.csv"
+    p.write_text("test,direction,delta_x_mm,temperature_K,t_L_s,t_C_s,t_U_s\nb,Q,3,300,1,1,\n")
+    with pytest.raises(cleft.InputError) as ei:
+        cleft.shear("sf420", test="b", triangles=16, tests_file=p)
+    assert ei.value.path == str(p)
+    assert "direction" in str(ei.value)
