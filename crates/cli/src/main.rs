@@ -24,6 +24,8 @@ enum Command {
     Materials(cmd::materials::MaterialsCommand),
     /// Closed-form geometry and clefting criteria of a design file.
     Design(cmd::design::DesignArgs),
+    /// Symmetric inflation of a design (half-lobe sector or full hull).
+    Inflate(cmd::inflate::InflateArgs),
     /// What a run file holds: frames, final energies, intersections of the last frame.
     Inspect(cmd::inspect::InspectArgs),
     /// Write the frames of a run file as a VTU series (.vtu + .pvd) for ParaView.
@@ -37,6 +39,7 @@ fn main() {
     let result = match cli.command {
         Command::Materials(c) => cmd::materials::run(c),
         Command::Design(a) => cmd::design::run(a),
+        Command::Inflate(a) => cmd::inflate::run(a),
         Command::Inspect(a) => cmd::inspect::run_inspect(a),
         Command::ExportVtk(a) => cmd::inspect::run_export_vtk(a),
         Command::Shear(a) => cmd::shear::run(a),

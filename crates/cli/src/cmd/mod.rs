@@ -1,5 +1,6 @@
 //! One module per subcommand.
 pub mod design;
+pub mod inflate;
 pub mod inspect;
 pub mod materials;
 pub mod shear;

@@ -154,6 +154,29 @@ impl Inflation {
     }
 }
 
+impl Inflation {
+    /// The full hull at the inflated state: for a sector run, the hull model of the same design
+    /// and resolution with the replicated positions (fittings where the sector's are), evaluated
+    /// once (stresses, energies) — so hull-wide fields and an independent whole-hull strain
+    /// energy are available; for a hull run, a copy.
+    pub fn hull_state(
+        &self,
+        design: &Design,
+        options: BalloonOptions,
+    ) -> Result<(Balloon, Simulation)> {
+        let mesh = match &self.sector {
+            Some(s) => s.hull.clone(),
+            None => self.balloon.mesh.clone(),
+        };
+        let hull = balloon_model(design, mesh, options)?;
+        let mut sim = Simulation::new(hull.model.clone());
+        sim.state.x = self.hull_positions();
+        sim.state.bodies = self.sim.state.bodies.clone();
+        sim.evaluate();
+        Ok((hull, sim))
+    }
+}
+
 /// Builds the model for `cfg` (hull or sector) with its constraints, ready to inflate.
 pub fn prepare(
     design: &Design,

@@ -1,0 +1,226 @@
+//! `cleft inflate FILE`: the symmetric inflation of PROCEDURES.md §2 (uniform Δp_D, then the
+//! gradient and gravity, then optional constant-load holds) on the half-lobe sector (default,
+//! replicated to the full hull) or on the full hull.
+//!
+//! With `--out DIR`: `inflate.mcap` + `inflate_*.vtu`/`inflate.pvd` record the solved model
+//! (the sector or the hull) through the relaxation; for a sector run `hull.mcap` and
+//! `hull_0000.vtu` hold the replicated full hull at the end (with stresses and tendon forces).
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use cleft_core::CoreError;
+use cleft_core::geometry::{Design, Resolution};
+use cleft_core::measure::strain_energy;
+use cleft_core::observer::{Frame, Observer, Observers};
+use cleft_core::procedure::inflate::{InflateConfig, Symmetry, inflate, prepare};
+use cleft_core::record_observer::{RecordObserver, RecordOptions};
+
+use crate::error;
+use crate::progress::Progress;
+
+/// Which part of the hull to solve.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum SymmetryArg {
+    /// Half a lobe between two mirror planes, replicated (hundreds of times cheaper).
+    Sector,
+    /// Every lobe.
+    Hull,
+}
+
+/// Arguments of `cleft inflate`.
+#[derive(Args, Debug)]
+pub struct InflateArgs {
+    /// Design file (TOML).
+    pub file: PathBuf,
+    /// Mesh: coarse (34x2), medium (68x2), thesis (68x2 = 54 400 triangles for 200 lobes),
+    /// fine (68x4), or MxQ (divisions along the gore x triangles across half a lobe).
+    #[arg(long, default_value = "coarse")]
+    pub resolution: String,
+    /// Differential pressure at the bottom fitting, Pa (default: the design's test load).
+    #[arg(long)]
+    pub dp_bottom: Option<f64>,
+    /// Specific buoyancy b, Pa/m (default: the design's).
+    #[arg(long)]
+    pub gradient: Option<f64>,
+    /// Gravity, m/s² (default: the design's; 0 = off).
+    #[arg(long)]
+    pub gravity: Option<f64>,
+    /// Sector (default) or full hull.
+    #[arg(long, value_enum, default_value = "sector")]
+    pub symmetry: SymmetryArg,
+    /// Alternative lobe pattern of the design file.
+    #[arg(long)]
+    pub pattern: Option<String>,
+    /// Constant-load restarts after the gradient step (proves convergence).
+    #[arg(long, default_value_t = 0)]
+    pub hold: usize,
+    /// Output folder (MCAP, VTU). Nothing is written without it.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print a JSON summary on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn finite(name: &str, v: f64, nonneg: bool) -> anyhow::Result<f64> {
+    if !v.is_finite() || (nonneg && v < 0.0) {
+        return Err(error::input(format!(
+            "{name} {v}: give a finite number{}",
+            if nonneg { " >= 0" } else { "" }
+        )));
+    }
+    Ok(v)
+}
+
+/// Runs the command.
+pub fn run(a: InflateArgs) -> anyhow::Result<()> {
+    let mut d = Design::load(&a.file).map_err(|e| error::input(e.to_string()))?;
+    if let Some(p) = &a.pattern {
+        d = d
+            .with_alternative(p)
+            .map_err(|e| error::input(e.to_string()))?;
+    }
+    let res: Resolution = a
+        .resolution
+        .parse()
+        .map_err(|e: cleft_core::geometry::MeshError| error::input(format!("--resolution: {e}")))?;
+    let symmetry = match a.symmetry {
+        SymmetryArg::Sector => Symmetry::HalfLobeSector,
+        SymmetryArg::Hull => Symmetry::FullHull,
+    };
+    let mut cfg = InflateConfig::for_design(&d, res, symmetry);
+    if let Some(v) = a.dp_bottom {
+        cfg.dp_bottom = finite("--dp-bottom", v, false)?;
+    }
+    if let Some(v) = a.gradient {
+        cfg.gradient = finite("--gradient", v, true)?;
+    }
+    if let Some(v) = a.gravity {
+        cfg.gravity = finite("--gravity", v, true)?;
+    }
+    cfg.hold_steps = a.hold;
+
+    let mut progress = Progress::new(a.json);
+    let mut recorder = match &a.out {
+        Some(dir) => {
+            let (b, _, _) = prepare(&d, &cfg)?;
+            Some(RecordObserver::create(
+                dir,
+                "inflate",
+                &b.model,
+                RecordOptions::default(),
+            )?)
+        }
+        None => None,
+    };
+    let result = {
+        let mut list: Vec<&mut dyn Observer> = vec![&mut progress];
+        if let Some(r) = recorder.as_mut() {
+            list.push(r);
+        }
+        inflate(&d, &cfg, &mut Observers(list))
+    };
+    progress.finish();
+    let inf = match result {
+        Ok(v) => v,
+        Err(e) => {
+            let interrupted = matches!(e, CoreError::Interrupted { .. });
+            if let Some(rec) = recorder {
+                let _ = rec.finish(false, if interrupted { "interrupted" } else { "failed" });
+            }
+            return Err(e.into());
+        }
+    };
+    let s = &inf.summary;
+    // the whole hull at the end: replicated for a sector, evaluated once as a hull model
+    let (hull, hull_sim) = inf.hull_state(&d, cfg.options)?;
+    let hull_energy = strain_energy(&hull, &hull_sim);
+    if let Some(mut rec) = recorder {
+        rec.summary("volume_m3", &s.shape.volume_m3.to_string());
+        rec.summary("strain_energy_J", &s.strain.total_j.to_string());
+        rec.summary("converged", &s.converged.to_string());
+        rec.finish(s.converged, if s.converged { "" } else { "not converged" })?;
+        if symmetry == Symmetry::HalfLobeSector
+            && let Some(dir) = &a.out
+        {
+            let mut hrec =
+                RecordObserver::create(dir, "hull", &hull.model, RecordOptions::default())?;
+            let e = hull_sim.energies;
+            hrec.on_frame(&Frame {
+                step_index: 0,
+                step_name: "replicated hull",
+                iteration: 0,
+                time: hull_sim.state.time,
+                progress: 1.0,
+                model: &hull.model,
+                state: &hull_sim.state,
+                fields: &hull_sim.fields,
+                energies: &e,
+                residual: None,
+            });
+            hrec.finish(true, "")?;
+        }
+    }
+    if a.json {
+        let j = serde_json::json!({
+            "design": s.design,
+            "symmetry": match symmetry { Symmetry::HalfLobeSector => "sector", Symmetry::FullHull => "hull" },
+            "resolution": format!("{}x{}", res.divisions, res.half_lobe_triangles),
+            "dp_bottom_Pa": cfg.dp_bottom,
+            "gradient_Pa_m": cfg.gradient,
+            "gravity_m_s2": cfg.gravity,
+            "volume_m3": s.shape.volume_m3,
+            "strain_energy_J": s.strain.total_j,
+            "strain_energy_film_J": s.strain.film_j,
+            "strain_energy_tendon_J": s.strain.tendon_j,
+            "strain_energy_hull_check_J": hull_energy.total_j,
+            "height_m": s.shape.height_m,
+            "extent_m": s.shape.extent_m,
+            "max_radius_m": s.shape.max_radius_m,
+            "equator_tendon_force_N": s.equator_tendon_force_n,
+            "n_triangles": s.n_triangles,
+            "n_triangles_solved": s.n_triangles_solved,
+            "converged": s.converged,
+            "iterations": s.iterations,
+            "wall_s": s.wall_s,
+            "steps": s.steps,
+        });
+        println!("{}", serde_json::to_string_pretty(&j)?);
+    } else {
+        println!(
+            "{} inflated ({:?}, {}x{}, {} film triangles of the hull, {} solved), {:.2} s",
+            s.design,
+            symmetry,
+            res.divisions,
+            res.half_lobe_triangles,
+            s.n_triangles,
+            s.n_triangles_solved,
+            s.wall_s
+        );
+        println!("  volume              {:.2} m^3", s.shape.volume_m3);
+        println!(
+            "  strain energy       {:.3} J (film {:.3}, tendons {:.3})",
+            s.strain.total_j, s.strain.film_j, s.strain.tendon_j
+        );
+        println!(
+            "  height              {:.3} m (fitting to fitting)",
+            s.shape.height_m
+        );
+        println!("  largest radius      {:.3} m", s.shape.max_radius_m);
+        println!("  tendon force, eq.   {:.2} N", s.equator_tendon_force_n);
+        for st in &s.steps {
+            println!(
+                "  step {:<22} {:>8} iterations, residual {:.2e}, V = {:.2} m^3",
+                st.name,
+                st.iterations,
+                st.residual.unwrap_or(f64::NAN),
+                st.volume_m3
+            );
+        }
+    }
+    if !s.converged {
+        anyhow::bail!("the inflation did not converge (see the steps above)");
+    }
+    Ok(())
+}

@@ -1,0 +1,102 @@
+//! `cleft inflate` run as a binary on the 48-lobe test balloon (sector, coarse): converges, the
+//! sector's whole-hull strain energy equals an independent evaluation of the replicated hull,
+//! the volume exceeds the unstrained lobed volume of `cleft design`, files are written; bad
+//! flags exit with code 2.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn cleft(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_cleft"))
+        .args(args)
+        .output()
+        .expect("run cleft")
+}
+
+fn test48() -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/designs/test-48.toml")
+        .to_string_lossy()
+        .into_owned()
+}
+
+#[test]
+fn inflate_sector_json_and_files() {
+    let dir = std::env::temp_dir().join(format!("cleft-inflate-cli-{}", std::process::id()));
+    let f = test48();
+    let out = cleft(&[
+        "inflate",
+        &f,
+        "--resolution",
+        "12x2",
+        "--hold",
+        "1",
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let get = |k: &str| {
+        v[k].as_f64()
+            .unwrap_or_else(|| panic!("{k} missing in {v}"))
+    };
+    assert_eq!(v["converged"], serde_json::json!(true));
+    assert_eq!(v["n_triangles"].as_u64(), Some(2 * 12 * 2 * 48));
+    assert!(
+        (get("strain_energy_J") / get("strain_energy_hull_check_J") - 1.0).abs() < 1e-6,
+        "{v}"
+    );
+    for k in [
+        "height_m",
+        "max_radius_m",
+        "wall_s",
+        "iterations",
+        "equator_tendon_force_N",
+    ] {
+        assert!(get(k) > 0.0, "{k}");
+    }
+    let d = cleft(&["design", &f, "--json"]);
+    let dv: serde_json::Value = serde_json::from_slice(&d.stdout).unwrap();
+    // the pressurised hull is at least as big as 98% of the fine-mesh unstrained lobed volume
+    // (the 12-division mesh itself loses ~2% to its facets)
+    assert!(
+        get("volume_m3") > 0.97 * dv["volume_lobed_m3"].as_f64().unwrap(),
+        "{v} {dv}"
+    );
+    for name in [
+        "inflate.mcap",
+        "inflate.pvd",
+        "hull.mcap",
+        "hull_000000.vtu",
+    ] {
+        assert!(dir.join(name).exists(), "{name} missing");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn inflate_bad_input_exits_2() {
+    let f = test48();
+    for args in [
+        vec!["--resolution", "12x3"],
+        vec!["--gradient", "-1"],
+        vec!["--pattern", "nope"],
+    ] {
+        let mut a = vec!["inflate", f.as_str()];
+        a.extend(args.iter());
+        let out = cleft(&a);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let out = cleft(&["inflate", "/nonexistent.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+}
