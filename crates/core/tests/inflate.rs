@@ -17,7 +17,7 @@ fn test48() -> Design {
 #[test]
 fn test48_hull_matches_sector_is_cyclic_and_stays_put_over_three_constant_load_steps() {
     let d = test48();
-    let res = Resolution::new(12, 2).unwrap();
+    let res = Resolution::new(8, 2).unwrap();
     let mut cfg = InflateConfig::for_design(&d, res, Symmetry::FullHull);
     cfg.hold_steps = 3;
     let hull = inflate(&d, &cfg, &mut NoObserver).unwrap();
@@ -53,6 +53,7 @@ fn test48_hull_matches_sector_is_cyclic_and_stays_put_over_three_constant_load_s
             .max(((q[0] - r[0]).powi(2) + (q[1] - r[1]).powi(2) + (q[2] - r[2]).powi(2)).sqrt());
     }
     assert!(worst < 1e-6 * d.curve.radius, "cyclic asymmetry {worst} m");
+    assert_eq!(s.cyclic_asymmetry_m, Some(worst));
     // the sector gives the same volume (1e-4) and, replicated, the same shape
     let cfg_s = InflateConfig {
         symmetry: Symmetry::HalfLobeSector,

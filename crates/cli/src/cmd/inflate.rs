@@ -179,6 +179,7 @@ pub fn run(a: InflateArgs) -> anyhow::Result<()> {
             "extent_m": s.shape.extent_m,
             "max_radius_m": s.shape.max_radius_m,
             "equator_tendon_force_N": s.equator_tendon_force_n,
+            "cyclic_asymmetry_m": s.cyclic_asymmetry_m,
             "n_triangles": s.n_triangles,
             "n_triangles_solved": s.n_triangles_solved,
             "converged": s.converged,

@@ -8,4 +8,4 @@ pub mod fields;
 pub mod shape;
 
 pub use fields::{StrainEnergy, strain_energy, stress_fields, tendon_forces};
-pub use shape::{Shape, enclosed_volume, shape};
+pub use shape::{Shape, cyclic_asymmetry, enclosed_volume, shape};

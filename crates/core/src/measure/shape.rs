@@ -49,3 +49,26 @@ pub fn shape(b: &Balloon, state: &State) -> Shape {
         max_radius_m: rmax,
     }
 }
+
+/// Largest distance (m) between a node of lobe `l` rotated back by `−2πl/n` about the z axis and
+/// the corresponding node of lobe 0: zero for an exactly cyclically symmetric hull. `None` for a
+/// mesh that is not a full hull.
+pub fn cyclic_asymmetry(b: &Balloon, x: &[[f64; 3]]) -> Option<f64> {
+    let m = &b.mesh;
+    if m.copies != 1 || !m.closed_rims {
+        return None;
+    }
+    let theta = 2.0 * std::f64::consts::PI / m.lobes as f64;
+    let per = 2 * m.half_lobe_intervals;
+    let mut worst: f64 = 0.0;
+    for (n, p) in x.iter().enumerate() {
+        let l = m.node_lobe[n] as usize;
+        let base = n - l * per;
+        let (s, c) = (-(l as f64) * theta).sin_cos();
+        let q = [c * p[0] - s * p[1], s * p[0] + c * p[1], p[2]];
+        let r = x[base];
+        worst = worst
+            .max(((q[0] - r[0]).powi(2) + (q[1] - r[1]).powi(2) + (q[2] - r[2]).powi(2)).sqrt());
+    }
+    Some(worst)
+}

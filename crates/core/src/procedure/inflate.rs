@@ -25,7 +25,7 @@ use crate::error::{CoreError, Result};
 use crate::external::Gravity;
 use crate::geometry::{Design, Resolution, SectorMesh, build_hull, build_sector};
 use crate::loads::HydrostaticPressure;
-use crate::measure::{Shape, StrainEnergy, shape, strain_energy, tendon_forces};
+use crate::measure::{Shape, StrainEnergy, cyclic_asymmetry, shape, strain_energy, tendon_forces};
 use crate::observer::Observer;
 use crate::procedure::step::{RelaxSettings, Step};
 use crate::rigid::{AxisMotion, BodyConstraint};
@@ -109,6 +109,9 @@ pub struct InflateSummary {
     pub strain: StrainEnergy,
     /// Tendon force at the bar nearest to the equator, N.
     pub equator_tendon_force_n: f64,
+    /// Full-hull runs: largest deviation from cyclic symmetry (m), see
+    /// [`crate::measure::cyclic_asymmetry`].
+    pub cyclic_asymmetry_m: Option<f64>,
     /// Film triangles of the full hull.
     pub n_triangles: usize,
     /// Film triangles actually solved (sector or hull).
@@ -305,6 +308,7 @@ pub fn inflate(
         shape: shape(&balloon, &sim.state),
         strain: strain_energy(&balloon, &sim),
         equator_tendon_force_n,
+        cyclic_asymmetry_m: cyclic_asymmetry(&balloon, &sim.state.x),
         n_triangles: cfg.resolution.film_triangles(design.lobes),
         n_triangles_solved: balloon.mesh.triangles.len(),
         converged,
