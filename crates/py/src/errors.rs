@@ -11,9 +11,10 @@
 //! | `Diverged`, `NotConverged`                                   | `DivergedError`   |
 //! | `Interrupted`                                                | `InterruptedRun`  |
 //! | `Output`                                                     | `CleftError`      |
-//! | geometry `DesignError`                                       | `InputError`      |
+//! | geometry `DesignError`, `MeshError`                          | `InputError`      |
 
 use cleft_core::CoreError;
+use cleft_core::geometry::{DesignError, MeshError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -50,6 +51,23 @@ pub fn input(py: Python<'_>, field: Option<&str>, path: Option<&str>, message: S
     )
 }
 
+/// `cleft.InputError(message)` for a message that already names its file and field (the core's
+/// and the design loader's): `path` and `field` are set as attributes without repeating them in
+/// the text.
+pub fn input_named(
+    py: Python<'_>,
+    field: Option<&str>,
+    path: Option<&str>,
+    message: String,
+) -> PyErr {
+    let e = make(py, "InputError", message, &[]);
+    let v = e.value(py);
+    // the fallback ValueError has no such attributes to keep: ignore failures
+    let _ = v.setattr("field", field);
+    let _ = v.setattr("path", path);
+    e
+}
+
 /// `cleft.DivergedError(message)`.
 pub fn diverged(py: Python<'_>, message: String) -> PyErr {
     make(py, "DivergedError", message, &[])
@@ -75,7 +93,7 @@ pub fn other(py: Python<'_>, message: String) -> PyErr {
 pub fn core(py: Python<'_>, err: CoreError) -> PyErr {
     let msg = err.to_string();
     match &err {
-        CoreError::BadParameter { field, .. } => input(py, Some(field), None, msg),
+        CoreError::BadParameter { field, .. } => input_named(py, Some(field), None, msg),
         // the Display form starts with the file; pass it as `path` without repeating it
         CoreError::Input { file, message } => input(py, None, Some(file), message.clone()),
         CoreError::DegenerateTriangle { .. }
@@ -84,9 +102,26 @@ pub fn core(py: Python<'_>, err: CoreError) -> PyErr {
         | CoreError::BadReference { .. }
         | CoreError::UnknownSet { .. }
         | CoreError::ConflictingConstraint { .. }
-        | CoreError::MasslessNode { .. } => input(py, None, None, msg),
+        | CoreError::MasslessNode { .. } => input_named(py, None, None, msg),
         CoreError::Diverged { .. } | CoreError::NotConverged { .. } => diverged(py, msg),
         CoreError::Interrupted { .. } => interrupted(py, msg, None),
         CoreError::Output(_) => other(py, msg),
     }
+}
+
+/// Map a design-file error: `InputError` with `path` = the file (or `<design dict>`) and
+/// `field` = the dotted key where the loader names one.
+pub fn design(py: Python<'_>, err: DesignError) -> PyErr {
+    let msg = err.to_string();
+    match &err {
+        DesignError::Field { file, field, .. } => input_named(py, Some(field), Some(file), msg),
+        DesignError::Io { file, .. }
+        | DesignError::Parse { file, .. }
+        | DesignError::UnknownAlternative { file, .. } => input_named(py, None, Some(file), msg),
+    }
+}
+
+/// Map a mesh-resolution error: `InputError` naming the argument `field`.
+pub fn mesh(py: Python<'_>, field: &str, err: MeshError) -> PyErr {
+    input(py, Some(field), None, err.to_string())
 }

@@ -5,9 +5,11 @@ use pyo3::prelude::*;
 
 mod convert;
 mod errors;
+mod inflate;
 mod materials;
 mod observer;
 mod procedures;
+mod shear;
 
 #[pymodule]
 fn _cleft(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -9,6 +9,7 @@ Reference (REFERENCE.md, "Membrane in shear"): the exact tension-field major PK2
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -142,3 +143,130 @@ def test_bad_tests_file_names_the_file(tmp_path):
         cleft.shear("sf420", test="b", triangles=16, tests_file=p)
     assert ei.value.path == str(p)
     assert "direction" in str(ei.value)
+
+
+# --- symmetric inflation -------------------------------------------------------------------
+
+DESIGNS = Path(__file__).resolve().parents[3] / "data" / "designs"
+
+
+def _closed_volume(x: np.ndarray, tris: np.ndarray) -> float:
+    """Volume enclosed by the hull triangles plus a fan over each open boundary loop (the fitting
+    rims), by the divergence theorem: V = Σ (a·(b×c))/6 — independent of the solver's measure."""
+    edges: dict = {}
+    for t in tris:
+        for a, b in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0])):
+            edges[(a, b)] = edges.get((a, b), 0) + 1
+    boundary = {(a, b) for (a, b) in edges if (b, a) not in edges}
+    nxt = {b: a for (a, b) in boundary}  # walk the holes in the closing direction
+    caps = []
+    seen: set = set()
+    for start in nxt:
+        if start in seen:
+            continue
+        loop, n = [], start
+        while n not in seen:
+            seen.add(n)
+            loop.append(n)
+            n = nxt[n]
+        c = x[loop].mean(axis=0)
+        caps += [(c, x[loop[i]], x[loop[(i + 1) % len(loop)]]) for i in range(len(loop))]
+    a, b, c = x[tris[:, 0]], x[tris[:, 1]], x[tris[:, 2]]
+    v = np.einsum("ij,ij->i", a, np.cross(b, c)).sum()
+    v += sum(float(np.dot(p, np.cross(q, r))) for p, q, r in caps)
+    return abs(v) / 6.0
+
+
+def test_inflate_nasa_b1_sector_matches_reference_volume_and_energy():
+    # REFERENCE.md, 27 m balloons: nasa-b1 symmetric volume 6876 m³ (1.5%), strain energy
+    # 45.84 J (25%); tendon force ≈ 32 N at the equator (independent model)
+    r = cleft.inflate(DESIGNS / "nasa-b1.toml", resolution="coarse", symmetry="sector")
+    s = r.summary
+    assert s["converged"] is True
+    assert [st["name"] for st in s["steps"]] == ["uniform pressure", "gradient and gravity"]
+    assert s["shape"]["volume_m3"] == pytest.approx(6876.0, rel=0.015)
+    assert s["strain"]["total_j"] == pytest.approx(45.84, rel=0.25)
+    assert s["equator_tendon_force_n"] == pytest.approx(32.0, rel=0.3)
+    # the replicated hull encloses the reported volume (computed here from the arrays)
+    assert r.hull_triangles.shape[0] == s["n_triangles"]
+    assert _closed_volume(r.hull_positions, r.hull_triangles) == pytest.approx(
+        s["shape"]["volume_m3"], rel=1e-3
+    )
+    # the solved sector: one tendon (the seam on a mirror plane), arrays of the right shapes
+    m = s["n_triangles_solved"]
+    assert r.triangles.shape == (m, 3) and r.state.shape == (m,)
+    assert r.stress_cauchy_local.shape == (m, 3)
+    assert len(r.tendon_forces) == 1 and np.all(r.tendon_forces[0] > 0)
+    assert r.to_dict()["design"] == "nasa-b1"
+
+
+def test_inflate_design_dict_is_the_same_run_as_the_file():
+    import tomllib
+
+    path = DESIGNS / "test-48.toml"
+    with open(path, "rb") as fh:
+        d = tomllib.load(fh)
+    a = cleft.inflate(path, resolution="12x2").summary
+    b = cleft.inflate(d, resolution="12x2").summary
+    strip = lambda s: {k: v for k, v in s.items() if k not in ("wall_s", "steps")}  # noqa: E731
+    assert strip(a) == strip(b)
+    assert [dict(x, wall_s=0) for x in a["steps"]] == [dict(x, wall_s=0) for x in b["steps"]]
+
+
+def test_inflate_progress_and_overrides():
+    seen = []
+    base = cleft.inflate(DESIGNS / "test-48.toml", resolution="12x2", hold_steps=1)
+    r = cleft.inflate(
+        DESIGNS / "test-48.toml", resolution="12x2", dp_bottom=20.0, progress=seen.append
+    )
+    assert len(seen) == r.progress_calls > 0
+    steps = [d["step"] for d in seen if d["event"] == "step_start"]
+    assert steps == ["uniform pressure", "gradient and gravity"]
+    assert [st["name"] for st in base.summary["steps"]][-1] == "hold 1"
+    # a higher pressure stretches the film more: more strain energy, more volume
+    assert r.summary["strain"]["total_j"] > base.summary["strain"]["total_j"]
+    assert r.summary["shape"]["volume_m3"] > base.summary["shape"]["volume_m3"]
+
+
+def _test48_dict():
+    import tomllib
+
+    with open(DESIGNS / "test-48.toml", "rb") as fh:
+        return tomllib.load(fh)
+
+
+@pytest.mark.parametrize(
+    "change, kwargs, field",
+    [
+        (lambda d: d["film"].__setitem__("thickness_m", -1e-5), {}, "film.thickness_m"),
+        (lambda d: d.__setitem__("lobes", 2), {}, "lobes"),
+        (lambda d: None, {"resolution": "13x2"}, "resolution"),
+        (lambda d: None, {"symmetry": "quarter"}, "symmetry"),
+        (lambda d: None, {"gradient": -1.0}, "gradient"),
+        (lambda d: None, {"dp_bottom": float("nan")}, "dp_bottom"),
+        (lambda d: None, {"hold_steps": -1}, "hold_steps"),
+    ],
+)
+def test_inflate_bad_input_names_the_field(change, kwargs, field):
+    d = _test48_dict()
+    change(d)
+    with pytest.raises(cleft.InputError) as ei:
+        cleft.inflate(d, **{"resolution": "12x2", **kwargs})
+    assert ei.value.field == field
+    assert field.split(".")[-1] in str(ei.value)
+    if "." in field or field == "lobes":
+        assert ei.value.path == "<design dict>"
+
+
+def test_inflate_bad_design_file(tmp_path):
+    with pytest.raises(cleft.InputError) as ei:
+        cleft.inflate(tmp_path / "missing.toml")
+    assert ei.value.path == str(tmp_path / "missing.toml")
+    p = tmp_path / "typo.toml"
+    text = (DESIGNS / "test-48.toml").read_text().replace("\nlobes =", "\nlobez =", 1)
+    p.write_text(text)
+    with pytest.raises(cleft.InputError, match="lobez"):
+        cleft.inflate(p)
+    with pytest.raises(cleft.InputError) as ei:
+        cleft.inflate(42)  # type: ignore[arg-type]
+    assert ei.value.field == "design"

@@ -1,5 +1,5 @@
-"""The simulation procedures: :func:`shear` (and, as the solver gains them, the inflation and
-clefting tests). Each runs the Rust solver with the GIL released and returns a result object:
+"""The simulation procedures: :func:`shear` (the membrane benchmark) and :func:`inflate` (the
+symmetric inflation of a balloon design). Each runs the Rust solver with the GIL released and returns a result object:
 ``summary`` (a dict with the same keys as the CLI's ``--json``) and numpy arrays handed over by
 the native layer without copies.
 
@@ -23,15 +23,16 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Optional, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Union
 
 import numpy as np
 
 from . import _cleft
 
-__all__ = ["ShearResult", "shear"]
+__all__ = ["ShearResult", "shear", "InflateResult", "inflate"]
 
 Progress = Callable[[Dict[str, Any]], Any]
+DesignLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
 
 
 def _data_dir() -> Optional[Path]:
@@ -135,3 +136,95 @@ def shear(
     )
     files = [Path(p) for p in raw.pop("files")]
     return ShearResult(out=None if out is None else Path(out), files=files, **raw)
+
+
+@dataclass(frozen=True, repr=False)
+class InflateResult:
+    """A symmetric inflation (PROCEDURES.md §2).
+
+    ``summary``: the core's inflation summary — ``design``, ``symmetry``, ``shape``
+    (``volume_m3``, ``height_m``, ``extent_m``, ``max_radius_m`` of the full hull), ``strain``
+    (``film_j``, ``tendon_j``, ``total_j``), ``equator_tendon_force_n``, ``n_triangles`` (full
+    hull), ``n_triangles_solved``, ``converged``, ``iterations``, ``wall_s`` and ``steps`` (per
+    step: ``name``, ``converged``, ``iterations``, ``residual``, ``volume_m3``,
+    ``strain_energy_j``, ``wall_s``). A step that misses its tolerance ends the procedure with
+    ``converged = False`` (no exception: the state and the figures so far are returned).
+
+    Arrays of the solved model (the half-lobe sector, or the hull): ``initial_positions``,
+    ``positions`` (n, 3) m; ``triangles`` (m, 3) and ``bars`` (b, 2) uint32; the film stresses
+    ``stress_pk2`` (m, 3) in the element axes (1 meridional, 2 hoop), ``principal_pk2`` (m, 2),
+    ``stress_cauchy_local`` (m, 3) ``(σ_mm, σ_hh, σ_mh)`` Pa, ``state`` (m,) uint8 (0 taut,
+    1 wrinkled, 2 slack), ``angle`` (m,) rad. The full hull: ``hull_positions`` (N, 3)
+    (replicated from a sector by rotation and mirroring) and ``hull_triangles`` (M, 3).
+    ``tendon_forces``: per seam of the solved model, the axial force (N) of every bar from bottom
+    to top (a sector's half tendon doubled back to the whole tendon).
+    """
+
+    summary: Dict[str, Any]
+    initial_positions: np.ndarray
+    positions: np.ndarray
+    triangles: np.ndarray
+    bars: np.ndarray
+    stress_pk2: np.ndarray
+    principal_pk2: np.ndarray
+    stress_cauchy_local: np.ndarray
+    state: np.ndarray
+    angle: np.ndarray
+    hull_positions: np.ndarray
+    hull_triangles: np.ndarray
+    tendon_forces: List[np.ndarray]
+    out: Optional[Path] = None
+    files: List[Path] = field(default_factory=list)
+    progress_calls: int = 0
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The summary (a copy), e.g. one row of a table."""
+        return dict(self.summary)
+
+    def __repr__(self) -> str:
+        s = self.summary
+        v = s.get("shape", {}).get("volume_m3")
+        return (
+            f"InflateResult({s.get('design')!r}, {s.get('symmetry')}, "
+            f"volume_m3={v:.6g}, converged={s.get('converged')})"
+        )
+
+
+def inflate(
+    design: DesignLike,
+    resolution: str = "coarse",
+    symmetry: str = "sector",
+    dp_bottom: Optional[float] = None,
+    gradient: Optional[float] = None,
+    gravity: Optional[float] = None,
+    hold_steps: int = 0,
+    out: Optional[Union[str, Path]] = None,
+    progress: Optional[Progress] = None,
+) -> InflateResult:
+    """Inflate a design symmetrically (PROCEDURES.md §2): uniform ``Δp_D``, then the gradient
+    and gravity, then ``hold_steps`` constant-load restarts, each relaxed to equilibrium.
+
+    ``design``: the path of a design TOML file (``data/designs/*.toml``) or a dict with the same
+    fields (checked by the same loader; errors name the dotted field). ``resolution``:
+    ``coarse``, ``medium``, ``thesis``, ``fine`` or ``"MxQ"`` (divisions along the gore ×
+    triangles across half a lobe, both even). ``symmetry``: ``"sector"`` (half a lobe between
+    mirror planes, replicated; hundreds of times cheaper) or ``"hull"``. ``dp_bottom`` (Pa),
+    ``gradient`` (Pa/m), ``gravity`` (m/s²): override the design's ``[test_load]``. ``out``: a
+    folder that receives ``inflate.mcap`` and the VTU series ``inflate_*.vtu`` + ``inflate.pvd``.
+    ``progress``: a callback, see the module docs.
+    """
+    if isinstance(design, os.PathLike):
+        design = os.fspath(design)
+    raw = _cleft.inflate(
+        design,
+        resolution,
+        symmetry,
+        dp_bottom,
+        gradient,
+        gravity,
+        hold_steps,
+        None if out is None else str(out),
+        progress,
+    )
+    files = [Path(p) for p in raw.pop("files")]
+    return InflateResult(out=None if out is None else Path(out), files=files, **raw)
