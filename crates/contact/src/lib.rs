@@ -38,6 +38,7 @@
 //! intersect, by exact orientation predicates (module [`intersect`] documents the policy).
 
 pub mod distance;
+pub mod edge_weight;
 mod error;
 pub mod intersect;
 mod options;

@@ -38,11 +38,13 @@ use rayon::prelude::*;
 
 use crate::ContactError;
 use crate::distance::{
-    point_triangle, point_triangle_lower_bound, segment_segment, segment_segment_lower_bound,
+    PointTriangle, point_triangle, point_triangle_lower_bound, segment_segment,
+    segment_segment_lower_bound,
 };
+use crate::edge_weight::edge_pair_weight;
 use crate::intersect::exact_box;
 use crate::options::{ContactOptions, Stiffness};
-use crate::topology::{Masks, masks, unique_edges, validate_mesh};
+use crate::topology::{Masks, masks, triangle_edges, unique_edges, validate_mesh};
 
 type P = [f64; 3];
 
@@ -95,12 +97,11 @@ struct EeCand {
     b: u32,
 }
 
-/// One force-carrying pair: node `nodes[i]` receives `w[i]·f`.
+/// One force-carrying pair: node `nodes[i]` receives `f[i]`.
 #[derive(Clone, Copy, Debug)]
 struct Active {
     nodes: [u32; 4],
-    w: [f64; 4],
-    f: P,
+    f: [P; 4],
     energy: f64,
     pen: f64,
     edge_edge: bool,
@@ -177,6 +178,8 @@ pub struct SelfContact {
     triangles: Vec<[u32; 3]>,
     edges: Vec<[u32; 2]>,
     edge_tris: Vec<[u32; 2]>,
+    /// Global edge ids of each triangle's local edges (corner k → k+1).
+    tri_edges: Vec<[u32; 3]>,
     tri_active: Vec<bool>,
     node_excluded: Vec<bool>,
     masks: Masks,
@@ -193,12 +196,15 @@ pub struct SelfContact {
 
     x_ref: Vec<P>,
     list_valid: bool,
-    vt: Vec<VtCand>,
-    vt_old: Vec<VtCand>,
-    ee: Vec<EeCand>,
+    /// Vertex–triangle candidates per chunk of `CHUNK` contact vertices, each sorted by
+    /// (vertex, triangle); `vt_nchunks` of them in use.
     vt_chunks: Vec<Vec<VtCand>>,
+    vt_old_chunks: Vec<Vec<VtCand>>,
+    vt_nchunks: usize,
+    ee: Vec<EeCand>,
     ee_chunks: Vec<Vec<EeCand>>,
     act_chunks: Vec<Vec<Active>>,
+    cls_chunks: Vec<Vec<Cls>>,
 
     list_builds: u64,
     bvh_rebuilds: u64,
@@ -212,7 +218,7 @@ impl std::fmt::Debug for SelfContact {
             .field("edges", &self.edges.len())
             .field("gap", &self.gap)
             .field("options", &self.opts)
-            .field("candidates", &(self.vt.len() + self.ee.len()))
+            .field("candidates", &self.candidate_count())
             .finish()
     }
 }
@@ -236,6 +242,7 @@ impl SelfContact {
         }
         options.validate()?;
         let (edges, edge_tris) = unique_edges(triangles);
+        let tri_edges = triangle_edges(triangles, &edges);
         let tri_active = vec![true; triangles.len()];
         let node_excluded = vec![false; n_nodes];
         let m = masks(
@@ -251,6 +258,7 @@ impl SelfContact {
             triangles: triangles.to_vec(),
             edges,
             edge_tris,
+            tri_edges,
             tri_active,
             node_excluded,
             masks: m,
@@ -264,12 +272,13 @@ impl SelfContact {
             list_builds_since_bvh_rebuild: 0,
             x_ref: vec![[0.0; 3]; n_nodes],
             list_valid: false,
-            vt: Vec::new(),
-            vt_old: Vec::new(),
-            ee: Vec::new(),
             vt_chunks: Vec::new(),
+            vt_old_chunks: Vec::new(),
+            vt_nchunks: 0,
+            ee: Vec::new(),
             ee_chunks: Vec::new(),
             act_chunks: Vec::new(),
+            cls_chunks: Vec::new(),
             list_builds: 0,
             bvh_rebuilds: 0,
         };
@@ -476,7 +485,7 @@ impl SelfContact {
             stats.bvh_rebuilt = self.build_list(positions);
             stats.list_rebuilt = true;
         }
-        stats.candidates = self.vt.len() + self.ee.len();
+        stats.candidates = self.candidate_count();
         let t1 = Instant::now();
         stats.broad_phase = t1 - t0;
 
@@ -528,21 +537,26 @@ impl SelfContact {
             self.list_builds_since_bvh_rebuild += 1;
         }
 
-        // Vertex–triangle candidates.
-        std::mem::swap(&mut self.vt, &mut self.vt_old);
-        self.vt.clear();
+        // Vertex–triangle candidates, per chunk of contact vertices.
+        std::mem::swap(&mut self.vt_chunks, &mut self.vt_old_chunks);
+        let old_n = self.vt_nchunks;
+        self.vt_nchunks = 0;
         if self.opts.vertex_triangle && self.tri_tree.built {
             let verts = &self.masks.vertices;
             let nchunks = verts.len().div_ceil(CHUNK);
-            if self.vt_chunks.len() < nchunks {
-                self.vt_chunks.resize_with(nchunks, Vec::new);
+            for bufs in [&mut self.vt_chunks, &mut self.vt_old_chunks] {
+                if bufs.len() < nchunks {
+                    bufs.resize_with(nchunks, Vec::new);
+                }
             }
             let bvh = &self.tri_tree.bvh;
             let tri_active = &self.tri_active;
+            let old = &self.vt_old_chunks[..old_n.min(nchunks)];
             verts
                 .par_chunks(CHUNK)
                 .zip(self.vt_chunks[..nchunks].par_iter_mut())
-                .for_each(|(vs, out)| {
+                .enumerate()
+                .for_each(|(ci, (vs, out))| {
                     out.clear();
                     for &v in vs {
                         let p = Vector::from_array(positions[v as usize]);
@@ -564,20 +578,20 @@ impl SelfContact {
                         }
                         out[start..].sort_unstable();
                     }
+                    // Carry the remembered sides over (both lists sorted by (v, t)).
+                    if let Some(old) = old.get(ci) {
+                        let mut j = 0;
+                        for c in out.iter_mut() {
+                            while j < old.len() && (old[j].v, old[j].t) < (c.v, c.t) {
+                                j += 1;
+                            }
+                            if j < old.len() && (old[j].v, old[j].t) == (c.v, c.t) {
+                                c.side = old[j].side;
+                            }
+                        }
+                    }
                 });
-            for c in &self.vt_chunks[..nchunks] {
-                self.vt.extend_from_slice(c);
-            }
-            // Carry the remembered sides over (both lists sorted by (v, t)).
-            let mut j = 0;
-            for c in self.vt.iter_mut() {
-                while j < self.vt_old.len() && (self.vt_old[j].v, self.vt_old[j].t) < (c.v, c.t) {
-                    j += 1;
-                }
-                if j < self.vt_old.len() && (self.vt_old[j].v, self.vt_old[j].t) == (c.v, c.t) {
-                    c.side = self.vt_old[j].side;
-                }
-            }
+            self.vt_nchunks = nchunks;
         }
 
         // Edge–edge candidates.
@@ -635,72 +649,50 @@ impl SelfContact {
 
     fn narrow(&mut self, positions: &[P], forces_out: &mut [P], stats: &mut ContactStats) {
         let gap = self.gap;
-        let nvt = self.vt.len().div_ceil(CHUNK);
+        let nvt = self.vt_nchunks;
         let nee = self.ee.len().div_ceil(CHUNK);
         if self.act_chunks.len() < nvt + nee {
             self.act_chunks.resize_with(nvt + nee, Vec::new);
         }
+        if self.cls_chunks.len() < nvt {
+            self.cls_chunks.resize_with(nvt, Vec::new);
+        }
         let (act_vt, act_ee) = self.act_chunks[..nvt + nee].split_at_mut(nvt);
         let tris = &self.triangles;
         let edges = &self.edges;
+        let edge_tris = &self.edge_tris;
+        let tri_edges = &self.tri_edges;
         let node_k = &self.node_k;
         let x = |i: u32| Vector::from_array(positions[i as usize]);
 
-        self.vt
-            .par_chunks_mut(CHUNK)
+        // Vertex–triangle, in chunks that start at a vertex's first candidate, so each
+        // vertex's candidates are classified together (feature ownership, module docs).
+        self.vt_chunks[..nvt]
+            .par_iter_mut()
             .zip(act_vt.par_iter_mut())
-            .for_each(|(cands, out)| {
+            .zip(self.cls_chunks[..nvt].par_iter_mut())
+            .for_each(|((cands, out), cls)| {
                 out.clear();
-                for c in cands.iter_mut() {
-                    let tri = tris[c.t as usize];
-                    let p = x(c.v);
-                    let [a, b, cc] = tri.map(x);
-                    // Clearly apart (bounding sphere): no force, and the side is forgotten, to
-                    // be taken afresh when the pair comes closer (it cannot cross the face
-                    // without coming within the gap first).
-                    if point_triangle_lower_bound(p, a, b, cc) >= gap {
-                        c.side = 0;
-                        continue;
+                let mut g0 = 0;
+                while g0 < cands.len() {
+                    let v = cands[g0].v;
+                    let mut g1 = g0 + 1;
+                    while g1 < cands.len() && cands[g1].v == v {
+                        g1 += 1;
                     }
-                    let pt = point_triangle(p, a, b, cc);
-                    let sep = p - pt.closest;
-                    let dist = sep.length();
-                    let (d, u) = if pt.in_face {
-                        let nrm = (b - a).cross(cc - a).normalize_or_zero();
-                        let h = nrm.dot(sep);
-                        if (c.side == 0 || dist >= gap) && h != 0.0 {
-                            c.side = if h > 0.0 { 1 } else { -1 };
-                        }
-                        let s = if c.side == 0 { 1.0 } else { c.side as f64 };
-                        (s * h, nrm * s)
-                    } else {
-                        if dist >= gap {
-                            // Outside the face region and the gap: forget the side (it may
-                            // go round the edge to the other side).
-                            c.side = 0;
-                            continue;
-                        }
-                        if dist <= 0.0 {
-                            continue;
-                        }
-                        (dist, sep / dist)
-                    };
-                    if d >= gap || u == Vector::ZERO {
-                        continue;
-                    }
-                    let k = node_k[c.v as usize]
-                        .min(node_k[tri[0] as usize])
-                        .min(node_k[tri[1] as usize])
-                        .min(node_k[tri[2] as usize]);
-                    let pen = gap - d;
-                    out.push(Active {
-                        nodes: [c.v, tri[0], tri[1], tri[2]],
-                        w: [1.0, -pt.bary[0], -pt.bary[1], -pt.bary[2]],
-                        f: (u * (k * pen)).to_array(),
-                        energy: 0.5 * k * pen * pen,
-                        pen,
-                        edge_edge: false,
-                    });
+                    vertex_group(
+                        &mut cands[g0..g1],
+                        cls,
+                        out,
+                        &x,
+                        tris,
+                        edge_tris,
+                        tri_edges,
+                        edges,
+                        node_k,
+                        gap,
+                    );
+                    g0 = g1;
                 }
             });
 
@@ -716,9 +708,18 @@ impl SelfContact {
                         continue;
                     }
                     let ss = segment_segment(p0, p1, q0, q1);
+                    // Closest point at an endpoint: a vertex–edge or vertex–vertex
+                    // configuration, owned by that vertex's vertex–triangle pairs.
+                    if ss.s <= 0.0 || ss.s >= 1.0 || ss.t <= 0.0 || ss.t >= 1.0 {
+                        continue;
+                    }
                     let sep = ss.p - ss.q;
                     let d = sep.length();
                     if d >= gap || d <= 0.0 {
+                        continue;
+                    }
+                    let (wt, dw) = edge_pair_weight(p0, p1, q0, q1, ss.s, ss.t, gap);
+                    if wt <= 0.0 {
                         continue;
                     }
                     let u = sep / d;
@@ -727,11 +728,17 @@ impl SelfContact {
                         .min(node_k[f[0] as usize])
                         .min(node_k[f[1] as usize]);
                     let pen = gap - d;
+                    let phi = 0.5 * k * pen * pen;
+                    let fk = u * (wt * k * pen);
+                    let bw = [1.0 - ss.s, ss.s, -(1.0 - ss.t), -ss.t];
+                    let mut fs = [[0.0; 3]; 4];
+                    for i in 0..4 {
+                        fs[i] = (fk * bw[i] - dw[i] * phi).to_array();
+                    }
                     out.push(Active {
                         nodes: [e[0], e[1], f[0], f[1]],
-                        w: [1.0 - ss.s, ss.s, -(1.0 - ss.t), -ss.t],
-                        f: (u * (k * pen)).to_array(),
-                        energy: 0.5 * k * pen * pen,
+                        f: fs,
+                        energy: wt * phi,
                         pen,
                         edge_edge: true,
                     });
@@ -743,9 +750,9 @@ impl SelfContact {
             for a in chunk {
                 for i in 0..4 {
                     let fo = &mut forces_out[a.nodes[i] as usize];
-                    fo[0] += a.w[i] * a.f[0];
-                    fo[1] += a.w[i] * a.f[1];
-                    fo[2] += a.w[i] * a.f[2];
+                    fo[0] += a.f[i][0];
+                    fo[1] += a.f[i][1];
+                    fo[2] += a.f[i][2];
                 }
                 stats.energy += a.energy;
                 stats.max_penetration = stats.max_penetration.max(a.pen);
@@ -758,10 +765,23 @@ impl SelfContact {
         }
     }
 
+    /// Number of candidate pairs in the current Verlet list (both kinds).
+    fn candidate_count(&self) -> usize {
+        self.vt_chunks[..self.vt_nchunks]
+            .iter()
+            .map(Vec::len)
+            .sum::<usize>()
+            + self.ee.len()
+    }
+
     /// The current candidate pairs (for tests and diagnostics): vertex–triangle as
     /// `(vertex, triangle)` and edge–edge as pairs of node pairs, both sorted.
     pub fn candidates(&self) -> (Vec<(u32, u32)>, Vec<([u32; 2], [u32; 2])>) {
-        let vt = self.vt.iter().map(|c| (c.v, c.t)).collect();
+        let vt = self.vt_chunks[..self.vt_nchunks]
+            .iter()
+            .flatten()
+            .map(|c| (c.v, c.t))
+            .collect();
         let ee = self
             .ee
             .iter()
@@ -782,4 +802,192 @@ fn fill_parallel<T: Send + Copy, F: Fn(usize) -> T + Sync>(buf: &mut Vec<T>, n: 
         buf.resize(n, f(0));
     }
     buf.par_iter_mut().enumerate().for_each(|(i, x)| *x = f(i));
+}
+
+/// The closest feature of a triangle to a vertex (module docs, "feature ownership").
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Feature {
+    /// Not within the gap (bounding-sphere reject): no force, no say in ownership.
+    Far,
+    /// Face interior.
+    Face,
+    /// Interior of the edge with this global id.
+    Edge(u32),
+    /// This node.
+    Vertex(u32),
+}
+
+/// Classification of one vertex–triangle candidate of a vertex group.
+#[derive(Clone, Copy, Debug)]
+struct Cls {
+    feature: Feature,
+    pt: PointTriangle,
+    sep: Vector,
+    dist: f64,
+}
+
+/// The feature of `tri` holding the closest point, from the barycentric pattern.
+#[inline]
+fn feature_of(pt: &PointTriangle, tri: &[u32; 3], tri_edges: &[u32; 3]) -> Feature {
+    if pt.in_face {
+        return Feature::Face;
+    }
+    let b = pt.bary;
+    let zeros = b.iter().filter(|&&w| w == 0.0).count();
+    if zeros >= 2 {
+        let i = (0..3).find(|&i| b[i] != 0.0).unwrap_or(0);
+        return Feature::Vertex(tri[i]);
+    }
+    // Local edge k joins corners k and k+1; the corner opposite it has weight 0.
+    let k = if b[2] == 0.0 {
+        0
+    } else if b[0] == 0.0 {
+        1
+    } else {
+        2
+    };
+    Feature::Edge(tri_edges[k])
+}
+
+/// Narrow phase of one vertex's candidates (all with the same `v`, sorted by triangle):
+/// classifies each, then emits one pair per owned feature (module docs).
+#[allow(clippy::too_many_arguments)]
+fn vertex_group(
+    cands: &mut [VtCand],
+    cls: &mut Vec<Cls>,
+    out: &mut Vec<Active>,
+    x: &impl Fn(u32) -> Vector,
+    tris: &[[u32; 3]],
+    edge_tris: &[[u32; 2]],
+    tri_edges: &[[u32; 3]],
+    edges: &[[u32; 2]],
+    node_k: &[f64],
+    gap: f64,
+) {
+    let v = cands[0].v;
+    let p = x(v);
+    cls.clear();
+    for c in cands.iter_mut() {
+        let tri = tris[c.t as usize];
+        let [a, b, cc] = tri.map(x);
+        // Clearly apart (bounding sphere): no force, and the side is forgotten, to be taken
+        // afresh when the pair comes closer (it cannot cross the face without coming within
+        // the gap first).
+        if point_triangle_lower_bound(p, a, b, cc) >= gap {
+            c.side = 0;
+            cls.push(Cls {
+                feature: Feature::Far,
+                pt: PointTriangle {
+                    bary: [0.0; 3],
+                    closest: p,
+                    in_face: false,
+                },
+                sep: Vector::ZERO,
+                dist: f64::INFINITY,
+            });
+            continue;
+        }
+        let pt = point_triangle(p, a, b, cc);
+        let sep = p - pt.closest;
+        cls.push(Cls {
+            feature: feature_of(&pt, &tri, &tri_edges[c.t as usize]),
+            pt,
+            sep,
+            dist: sep.length(),
+        });
+    }
+    for i in 0..cands.len() {
+        let Cls {
+            feature,
+            pt,
+            sep,
+            dist,
+        } = cls[i];
+        let c = &mut cands[i];
+        let tri = tris[c.t as usize];
+        let (d, u) = match feature {
+            Feature::Far => continue,
+            Feature::Face => {
+                let [a, b, cc] = tri.map(x);
+                let nrm = (b - a).cross(cc - a).normalize_or_zero();
+                let h = nrm.dot(sep);
+                if (c.side == 0 || dist >= gap) && h != 0.0 {
+                    c.side = if h > 0.0 { 1 } else { -1 };
+                }
+                let s = if c.side == 0 { 1.0 } else { c.side as f64 };
+                (s * h, nrm * s)
+            }
+            Feature::Edge(_) | Feature::Vertex(_) => {
+                if dist >= gap {
+                    // Outside the face region and the gap: forget the side (it may go round
+                    // the edge to the other side).
+                    c.side = 0;
+                    continue;
+                }
+                if dist <= 0.0 || !owns(i, feature, cands, cls, tris, edge_tris, edges) {
+                    continue;
+                }
+                (dist, sep / dist)
+            }
+        };
+        if d >= gap || u == Vector::ZERO {
+            continue;
+        }
+        let k = node_k[v as usize]
+            .min(node_k[tri[0] as usize])
+            .min(node_k[tri[1] as usize])
+            .min(node_k[tri[2] as usize]);
+        let pen = gap - d;
+        let f = u * (k * pen);
+        let w = [1.0, -pt.bary[0], -pt.bary[1], -pt.bary[2]];
+        out.push(Active {
+            nodes: [v, tri[0], tri[1], tri[2]],
+            f: w.map(|wi| (f * wi).to_array()),
+            energy: 0.5 * k * pen * pen,
+            pen,
+            edge_edge: false,
+        });
+    }
+}
+
+/// Whether candidate `i` of a vertex group, whose closest feature is an edge or a node, owns
+/// that feature: it is the first candidate of the group reporting it, and no triangle of the
+/// group containing the feature has the vertex in its face region (nor, for a node, on an
+/// edge through the node) — there the face (edge) is the closer feature of that patch.
+fn owns(
+    i: usize,
+    feature: Feature,
+    cands: &[VtCand],
+    cls: &[Cls],
+    tris: &[[u32; 3]],
+    edge_tris: &[[u32; 2]],
+    edges: &[[u32; 2]],
+) -> bool {
+    match feature {
+        Feature::Edge(e) => {
+            for (j, c) in cls.iter().enumerate() {
+                if j < i && c.feature == feature {
+                    return false;
+                }
+                if c.feature == Feature::Face && edge_tris[e as usize].contains(&cands[j].t) {
+                    return false;
+                }
+            }
+            true
+        }
+        Feature::Vertex(n) => {
+            for (j, c) in cls.iter().enumerate() {
+                if j < i && c.feature == feature {
+                    return false;
+                }
+                match c.feature {
+                    Feature::Face if tris[cands[j].t as usize].contains(&n) => return false,
+                    Feature::Edge(e) if edges[e as usize].contains(&n) => return false,
+                    _ => {}
+                }
+            }
+            true
+        }
+        _ => true,
+    }
 }

@@ -59,6 +59,22 @@ pub fn unique_edges(triangles: &[[u32; 3]]) -> (Vec<[u32; 2]>, Vec<[u32; 2]>) {
     (edges, tris)
 }
 
+/// For each triangle the global ids (into the sorted `edges` of [`unique_edges`]) of its
+/// local edges: local edge `k` joins corners `k` and `k + 1 (mod 3)`.
+pub fn triangle_edges(triangles: &[[u32; 3]], edges: &[[u32; 2]]) -> Vec<[u32; 3]> {
+    triangles
+        .iter()
+        .map(|t| {
+            [0, 1, 2].map(|k| {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                edges
+                    .binary_search(&[a.min(b), a.max(b)])
+                    .expect("every triangle edge is in the unique edge list") as u32
+            })
+        })
+        .collect()
+}
+
 /// Which primitives take part, from the masks (see [`crate::SelfContact::set_triangle_active`]).
 pub struct Masks {
     /// Ids of nodes tested as contact vertices (on an active triangle, not excluded), ascending.

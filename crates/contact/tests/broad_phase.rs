@@ -1,7 +1,9 @@
-//! The BVH + Verlet-list candidate set equals a brute-force O(n²) search on random meshes.
+//! The BVH + Verlet-list candidate set equals a brute-force O(n²) search on random meshes, and
+//! the force-carrying pairs equal a brute-force application of the feature-ownership rule.
 
 mod common;
 use cleft_contact::distance::{point_triangle, segment_segment};
+use cleft_contact::edge_weight::edge_pair_weight;
 use cleft_contact::{ContactOptions, SelfContact, Stiffness};
 use common::{P, Rng, grid, merge};
 use parry3d_f64::math::Vector;
@@ -58,6 +60,86 @@ fn brute(pos: &[P], tris: &[[u32; 3]], r: f64) -> (Vec<(u32, u32)>, Vec<([u32; 2
     (vt, ee)
 }
 
+/// Force-carrying pairs by brute force over the whole mesh: (vertex–feature owners,
+/// edge–edge pairs). A vertex owns one pair per triangle whose face region holds it within
+/// the gap; one per edge within the gap whose closest point is the edge's interior, unless a
+/// triangle of that edge (not containing the vertex) holds it in its face region; one per node
+/// within the gap that is the closest point, unless a triangle through that node holds it in
+/// its face region or on an edge through the node. Edge–edge: interior closest points on both
+/// edges, within the gap, non-zero weight.
+fn brute_active(pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
+    #[derive(PartialEq)]
+    enum F {
+        Face,
+        Edge([u32; 2]),
+        Node(u32),
+    }
+    let mut vt = 0;
+    for (i, p) in pos.iter().enumerate() {
+        let mut found: Vec<(F, f64, usize)> = Vec::new();
+        for (t, tri) in tris.iter().enumerate() {
+            if tri.contains(&(i as u32)) {
+                continue;
+            }
+            let pt = point_triangle(
+                v(*p),
+                v(pos[tri[0] as usize]),
+                v(pos[tri[1] as usize]),
+                v(pos[tri[2] as usize]),
+            );
+            let d = (v(*p) - pt.closest).length();
+            let nz: Vec<usize> = (0..3).filter(|&k| pt.bary[k] != 0.0).collect();
+            let f = if pt.in_face {
+                F::Face
+            } else if nz.len() == 1 {
+                F::Node(tri[nz[0]])
+            } else {
+                let (a, b) = (tri[nz[0]], tri[nz[1]]);
+                F::Edge([a.min(b), a.max(b)])
+            };
+            found.push((f, d, t));
+        }
+        let mut owned: Vec<&F> = Vec::new();
+        for (f, d, _) in &found {
+            if *d >= gap {
+                continue;
+            }
+            let dominated = match f {
+                F::Face => false,
+                F::Edge(e) => found.iter().any(|(g, _, t)| {
+                    *g == F::Face && tris[*t].contains(&e[0]) && tris[*t].contains(&e[1])
+                }),
+                F::Node(n) => found.iter().any(|(g, _, t)| match g {
+                    F::Face => tris[*t].contains(n),
+                    F::Edge(e) => e.contains(n),
+                    F::Node(_) => false,
+                }),
+            };
+            if dominated {
+                continue;
+            }
+            if *f == F::Face || !owned.contains(&f) {
+                vt += 1;
+                owned.push(f);
+            }
+        }
+    }
+    let (_, ee_near) = brute(pos, tris, gap);
+    let ee = ee_near
+        .iter()
+        .filter(|(e, f)| {
+            let x = [e[0], e[1], f[0], f[1]].map(|i| v(pos[i as usize]));
+            let s = segment_segment(x[0], x[1], x[2], x[3]);
+            s.s > 0.0
+                && s.s < 1.0
+                && s.t > 0.0
+                && s.t < 1.0
+                && edge_pair_weight(x[0], x[1], x[2], x[3], s.s, s.t, gap).0 > 0.0
+        })
+        .count();
+    (vt, ee)
+}
+
 /// A random crumpled mesh: a 5×5 sheet and a second 4×4 sheet, both with large random
 /// displacements, so the pairs come in every configuration (face, edge, corner, skew).
 fn random_mesh(seed: u64, gap: f64) -> (Vec<P>, Vec<[u32; 3]>) {
@@ -93,10 +175,10 @@ proptest! {
                 prop_assert_eq!(&cvt, &bvt, "step {}", step);
                 prop_assert_eq!(&cee, &bee, "step {}", step);
             }
-            // At every step the force-carrying pairs are exactly the pairs within the gap.
-            let (gvt, gee) = brute(&pos, &tris, gap);
-            prop_assert_eq!(s.vertex_triangle_pairs, gvt.len(), "step {}", step);
-            prop_assert_eq!(s.edge_edge_pairs, gee.len(), "step {}", step);
+            // At every step the force-carrying pairs are exactly the owned pairs within the gap.
+            let (gvt, gee) = brute_active(&pos, &tris, gap);
+            prop_assert_eq!(s.vertex_triangle_pairs, gvt, "step {}", step);
+            prop_assert_eq!(s.edge_edge_pairs, gee, "step {}", step);
             // Random motion: sometimes within the margin (list kept), sometimes beyond.
             let amp = rng.uniform(0.0, 1.0) * c.margin();
             for p in pos.iter_mut() {

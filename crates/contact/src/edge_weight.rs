@@ -1,0 +1,214 @@
+//! The weight of an edge–edge pair and its exact gradient.
+//!
+//! An edge–edge pair owns only the configurations no vertex–feature pair covers: two edges
+//! whose closest points lie inside both edges, crossing at an angle. Where the closest point
+//! approaches an endpoint, the configuration is a vertex near an edge (owned by that
+//! vertex's vertex–triangle pairs), and where the edges become parallel the closest points
+//! are not unique and the endpoints are again near the other edge. Rather than dropping the
+//! pair at those boundaries (a jump in the energy, hence in the force, which a relaxation
+//! cannot converge across), its energy is multiplied by a weight that fades smoothly to zero:
+//!
+//! `w = ψ(s L₁/g) ψ((1−s) L₁/g) ψ(t L₂/g) ψ((1−t) L₂/g) ψ(q/q₀)`
+//!
+//! with `ψ(x) = 3x² − 2x³` on `[0, 1]` (0 below, 1 above), `s, t` the closest-point parameters,
+//! `L₁, L₂` the edge lengths, `g` the gap (so the fade covers one gap of length at each end:
+//! the band in which the endpoint's own vertex–edge contact is also within the gap), and
+//! `q = 1 − (d₁·d₂)²/(|d₁|²|d₂|²) = sin²θ` with `q₀ = 0.05` (θ ≈ 13°: below it the crossing
+//! point runs along the edges faster than the pair force can follow, see the module tests).
+//! The pair energy is `w·½k(g−d)²` and its force the exact gradient, including `−½k(g−d)²∇w`.
+
+use parry3d_f64::math::Vector;
+
+/// `sin²θ` below which the parallel fade starts to act (θ ≈ 13°), see the module docs.
+pub const PARALLEL_Q0: f64 = 0.05;
+
+#[inline]
+fn psi(x: f64) -> (f64, f64) {
+    if x <= 0.0 {
+        (0.0, 0.0)
+    } else if x >= 1.0 {
+        (1.0, 0.0)
+    } else {
+        (x * x * (3.0 - 2.0 * x), 6.0 * x * (1.0 - x))
+    }
+}
+
+/// Weight `w` of the edge pair `p0p1`, `q0q1` with interior closest-point parameters `s, t`
+/// (`0 < s, t < 1`), and `∂w/∂(p0, p1, q0, q1)`.
+pub fn edge_pair_weight(
+    p0: Vector,
+    p1: Vector,
+    q0: Vector,
+    q1: Vector,
+    s: f64,
+    t: f64,
+    gap: f64,
+) -> (f64, [Vector; 4]) {
+    let d1 = p1 - p0;
+    let d2 = q1 - q0;
+    let r = p0 - q0;
+    let a = d1.length_squared();
+    let e = d2.length_squared();
+    let b = d1.dot(d2);
+    let l1 = a.sqrt();
+    let l2 = e.sqrt();
+    let q = 1.0 - b * b / (a * e);
+    let (w1, g1) = psi(s * l1 / gap);
+    let (w2, g2) = psi((1.0 - s) * l1 / gap);
+    let (w3, g3) = psi(t * l2 / gap);
+    let (w4, g4) = psi((1.0 - t) * l2 / gap);
+    let (w5, g5) = psi(q / PARALLEL_Q0);
+    let w = w1 * w2 * w3 * w4 * w5;
+    let zero = [Vector::ZERO; 4];
+    if w == 0.0 || (g1 == 0.0 && g2 == 0.0 && g3 == 0.0 && g4 == 0.0 && g5 == 0.0) {
+        return (w, zero);
+    }
+    // Gradients with respect to (d1, d2, r).
+    let c = d1.dot(r);
+    let f = d2.dot(r);
+    let dd = a * e - b * b;
+    // D = ae − b²
+    let dd_d1 = d1 * (2.0 * e) - d2 * (2.0 * b);
+    let dd_d2 = d2 * (2.0 * a) - d1 * (2.0 * b);
+    // s = (b f − c e)/D
+    let ns_d1 = d2 * f - r * e;
+    let ns_d2 = d1 * f + r * b - d2 * (2.0 * c);
+    let ns_r = d2 * b - d1 * e;
+    let s_d1 = (ns_d1 - dd_d1 * s) / dd;
+    let s_d2 = (ns_d2 - dd_d2 * s) / dd;
+    let s_r = ns_r / dd;
+    // t = (a f − b c)/D
+    let nt_d1 = d1 * (2.0 * f) - d2 * c - r * b;
+    let nt_d2 = r * a - d1 * c;
+    let nt_r = d2 * a - d1 * b;
+    let t_d1 = (nt_d1 - dd_d1 * t) / dd;
+    let t_d2 = (nt_d2 - dd_d2 * t) / dd;
+    let t_r = nt_r / dd;
+    // L1, L2
+    let l1_d1 = d1 / l1;
+    let l2_d2 = d2 / l2;
+    // q = 1 − b²/(a e)
+    let q_d1 = -(d2 * (2.0 * b) / (a * e)) + d1 * (2.0 * b * b / (a * a * e));
+    let q_d2 = -(d1 * (2.0 * b) / (a * e)) + d2 * (2.0 * b * b / (a * e * e));
+    // ∂w = Σ (w/w_i) ψ'_i ∂x_i, written without dividing by a w_i.
+    let o1 = w2 * w3 * w4 * w5 * g1 / gap;
+    let o2 = w1 * w3 * w4 * w5 * g2 / gap;
+    let o3 = w1 * w2 * w4 * w5 * g3 / gap;
+    let o4 = w1 * w2 * w3 * w5 * g4 / gap;
+    let o5 = w1 * w2 * w3 * w4 * g5 / PARALLEL_Q0;
+    // x1 = s L1, x2 = (1−s) L1, x3 = t L2, x4 = (1−t) L2, x5 = q
+    let w_d1 = (s_d1 * l1 + l1_d1 * s) * o1
+        + (l1_d1 * (1.0 - s) - s_d1 * l1) * o2
+        + t_d1 * (l2 * o3 - l2 * o4)
+        + q_d1 * o5;
+    let w_d2 = s_d2 * (l1 * o1 - l1 * o2)
+        + (t_d2 * l2 + l2_d2 * t) * o3
+        + (l2_d2 * (1.0 - t) - t_d2 * l2) * o4
+        + q_d2 * o5;
+    let w_r = s_r * (l1 * o1 - l1 * o2) + t_r * (l2 * o3 - l2 * o4);
+    // d1 = p1 − p0, d2 = q1 − q0, r = p0 − q0
+    (w, [w_r - w_d1, w_d1, -w_d2 - w_r, w_d2])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::distance::segment_segment;
+
+    fn weight_of(x: &[Vector; 4], gap: f64) -> Option<f64> {
+        let ss = segment_segment(x[0], x[1], x[2], x[3]);
+        if ss.s <= 0.0 || ss.s >= 1.0 || ss.t <= 0.0 || ss.t >= 1.0 {
+            return None;
+        }
+        Some(edge_pair_weight(x[0], x[1], x[2], x[3], ss.s, ss.t, gap).0)
+    }
+
+    #[test]
+    fn weight_is_one_for_a_central_crossing_and_fades_at_the_ends() {
+        let gap = 0.1;
+        // Perpendicular unit edges crossing at their midpoints: every factor is 1.
+        let x = [
+            Vector::new(-0.5, 0.0, 0.0),
+            Vector::new(0.5, 0.0, 0.0),
+            Vector::new(0.0, -0.5, 0.05),
+            Vector::new(0.0, 0.5, 0.05),
+        ];
+        assert_eq!(weight_of(&x, gap), Some(1.0));
+        // Crossing at s·L = gap/2 from the first edge's start: ψ(½) = ½.
+        let x2 = [
+            x[0] + Vector::new(0.45, 0.0, 0.0),
+            x[1] + Vector::new(0.45, 0.0, 0.0),
+            x[2],
+            x[3],
+        ];
+        let w = weight_of(&x2, gap).unwrap();
+        assert!((w - 0.5).abs() < 1e-12, "{w}");
+        // 30° apart: q = sin²30° = ¼ > q0, weight 1; 10°: q = 0.0302, ψ(0.603).
+        for (deg, want) in [
+            (30.0f64, 1.0),
+            (10.0, {
+                let z = 10f64.to_radians().sin().powi(2) / PARALLEL_Q0;
+                z * z * (3.0 - 2.0 * z)
+            }),
+        ] {
+            let (sn, cs) = deg.to_radians().sin_cos();
+            let y = [
+                x[0],
+                x[1],
+                Vector::new(-0.5 * cs, -0.5 * sn, 0.05),
+                Vector::new(0.5 * cs, 0.5 * sn, 0.05),
+            ];
+            let w = weight_of(&y, gap).unwrap();
+            assert!((w - want).abs() < 1e-12, "{deg}°: {w} vs {want}");
+        }
+    }
+
+    #[test]
+    fn gradient_matches_finite_differences() {
+        let gap = 0.2;
+        let mut seed = 99u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut checked = 0;
+        for _ in 0..400 {
+            let x = [
+                Vector::new(rnd(), rnd(), rnd()),
+                Vector::new(rnd(), rnd(), rnd()),
+                Vector::new(rnd(), rnd(), rnd()),
+                Vector::new(rnd(), rnd(), rnd()),
+            ];
+            let ss = segment_segment(x[0], x[1], x[2], x[3]);
+            if ss.s <= 0.01 || ss.s >= 0.99 || ss.t <= 0.01 || ss.t >= 0.99 {
+                continue;
+            }
+            let (w, g) = edge_pair_weight(x[0], x[1], x[2], x[3], ss.s, ss.t, gap);
+            if w == 0.0 || w == 1.0 {
+                continue;
+            }
+            let h = 1e-7;
+            for node in 0..4 {
+                for k in 0..3 {
+                    let mut xp = x;
+                    let mut xm = x;
+                    xp[node][k] += h;
+                    xm[node][k] -= h;
+                    let (Some(wp), Some(wm)) = (weight_of(&xp, gap), weight_of(&xm, gap)) else {
+                        continue;
+                    };
+                    let fd = (wp - wm) / (2.0 * h);
+                    assert!(
+                        (fd - g[node][k]).abs() < 1e-5 * (1.0 + fd.abs()),
+                        "node {node} axis {k}: fd {fd} analytic {}",
+                        g[node][k]
+                    );
+                }
+            }
+            checked += 1;
+        }
+        assert!(checked > 20, "{checked}");
+    }
+}
