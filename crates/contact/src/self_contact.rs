@@ -660,7 +660,6 @@ impl SelfContact {
         let (act_vt, act_ee) = self.act_chunks[..nvt + nee].split_at_mut(nvt);
         let tris = &self.triangles;
         let edges = &self.edges;
-        let edge_tris = &self.edge_tris;
         let tri_edges = &self.tri_edges;
         let node_k = &self.node_k;
         let x = |i: u32| Vector::from_array(positions[i as usize]);
@@ -686,7 +685,6 @@ impl SelfContact {
                         out,
                         &x,
                         tris,
-                        edge_tris,
                         tri_edges,
                         edges,
                         node_k,
@@ -858,7 +856,6 @@ fn vertex_group(
     out: &mut Vec<Active>,
     x: &impl Fn(u32) -> Vector,
     tris: &[[u32; 3]],
-    edge_tris: &[[u32; 2]],
     tri_edges: &[[u32; 3]],
     edges: &[[u32; 2]],
     node_k: &[f64],
@@ -924,7 +921,7 @@ fn vertex_group(
                     c.side = 0;
                     continue;
                 }
-                if dist <= 0.0 || !owns(i, feature, cands, cls, tris, edge_tris, edges) {
+                if dist <= 0.0 || !owns(i, feature, cands, cls, tris, edges) {
                     continue;
                 }
                 (dist, sep / dist)
@@ -951,43 +948,42 @@ fn vertex_group(
 }
 
 /// Whether candidate `i` of a vertex group, whose closest feature is an edge or a node, owns
-/// that feature: it is the first candidate of the group reporting it, and no triangle of the
-/// group containing the feature has the vertex in its face region (nor, for a node, on an
-/// edge through the node) — there the face (edge) is the closer feature of that patch.
+/// that feature: it is the first candidate of the group reporting it, and every other
+/// triangle of the group containing the feature reports the same feature (the vertex lies in
+/// the feature's own Voronoi wedge; where a triangle through the feature has a closer point,
+/// in its face or on another edge, that closer feature is the owner instead). The feature
+/// nearest to the vertex over the whole group always passes this test, so a vertex within the
+/// gap of the surface always has a pair.
 fn owns(
     i: usize,
     feature: Feature,
     cands: &[VtCand],
     cls: &[Cls],
     tris: &[[u32; 3]],
-    edge_tris: &[[u32; 2]],
     edges: &[[u32; 2]],
 ) -> bool {
-    match feature {
-        Feature::Edge(e) => {
-            for (j, c) in cls.iter().enumerate() {
-                if j < i && c.feature == feature {
-                    return false;
-                }
-                if c.feature == Feature::Face && edge_tris[e as usize].contains(&cands[j].t) {
-                    return false;
-                }
+    for (j, c) in cls.iter().enumerate() {
+        if c.feature == feature {
+            if j < i {
+                return false;
             }
-            true
+            continue;
         }
-        Feature::Vertex(n) => {
-            for (j, c) in cls.iter().enumerate() {
-                if j < i && c.feature == feature {
-                    return false;
-                }
-                match c.feature {
-                    Feature::Face if tris[cands[j].t as usize].contains(&n) => return false,
-                    Feature::Edge(e) if edges[e as usize].contains(&n) => return false,
-                    _ => {}
-                }
+        if c.feature == Feature::Far {
+            continue;
+        }
+        let tri = &tris[cands[j].t as usize];
+        let contains = match feature {
+            Feature::Edge(e) => {
+                let [a, b] = edges[e as usize];
+                tri.contains(&a) && tri.contains(&b)
             }
-            true
+            Feature::Vertex(n) => tri.contains(&n),
+            _ => false,
+        };
+        if contains {
+            return false;
         }
-        _ => true,
     }
+    true
 }

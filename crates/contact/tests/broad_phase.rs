@@ -62,10 +62,8 @@ fn brute(pos: &[P], tris: &[[u32; 3]], r: f64) -> (Vec<(u32, u32)>, Vec<([u32; 2
 
 /// Force-carrying pairs by brute force over the whole mesh: (vertex–feature owners,
 /// edge–edge pairs). A vertex owns one pair per triangle whose face region holds it within
-/// the gap; one per edge within the gap whose closest point is the edge's interior, unless a
-/// triangle of that edge (not containing the vertex) holds it in its face region; one per node
-/// within the gap that is the closest point, unless a triangle through that node holds it in
-/// its face region or on an edge through the node. Edge–edge: interior closest points on both
+/// the gap; one per edge (node) within the gap that is the closest feature of every triangle
+/// containing it (triangles through the vertex itself excluded). Edge–edge: interior closest points on both
 /// edges, within the gap, non-zero weight.
 fn brute_active(pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
     #[derive(PartialEq)]
@@ -104,16 +102,13 @@ fn brute_active(pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
             if *d >= gap {
                 continue;
             }
+            // Owned only if every triangle containing the feature reports that feature.
             let dominated = match f {
                 F::Face => false,
                 F::Edge(e) => found.iter().any(|(g, _, t)| {
-                    *g == F::Face && tris[*t].contains(&e[0]) && tris[*t].contains(&e[1])
+                    g != f && tris[*t].contains(&e[0]) && tris[*t].contains(&e[1])
                 }),
-                F::Node(n) => found.iter().any(|(g, _, t)| match g {
-                    F::Face => tris[*t].contains(n),
-                    F::Edge(e) => e.contains(n),
-                    F::Node(_) => false,
-                }),
+                F::Node(n) => found.iter().any(|(g, _, t)| g != f && tris[*t].contains(n)),
             };
             if dominated {
                 continue;

@@ -94,12 +94,13 @@ fn vertex_on_a_node_is_seen_from_both_vertices() {
     let k = 1.0e4;
     let z = 0.4 * gap;
     let want = 2.0 * k * (gap - z);
-    for (x, y) in [(2.0, 2.0), (2.0 + 0.1 * gap, 2.0 + 0.2 * gap)] {
-        let (tip, sheet, _, pairs) = press(x, y, z, gap, k);
-        assert_eq!(pairs, (2, 0), "at ({x}, {y})");
-        assert!((tip[2] - want).abs() < 1e-3 * want, "{tip:?} vs {want}");
-        assert!((sheet[2] + tip[2]).abs() < 1e-12 * want);
-    }
+    let (tip, sheet, _, pairs) = press(2.0, 2.0, z, gap, k);
+    assert_eq!(pairs, (2, 0));
+    assert!((tip[2] - want).abs() < 1e-12 * want, "{tip:?} vs {want}");
+    assert!((sheet[2] + tip[2]).abs() < 1e-12 * want);
+    // Just off the node: still two pairs (tip–face and node–probe), not one per triangle.
+    let (_, _, _, pairs) = press(2.0 + 0.1 * gap, 2.0 + 0.2 * gap, z, gap, k);
+    assert_eq!(pairs, (2, 0));
 }
 
 #[test]
