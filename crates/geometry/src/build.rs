@@ -231,7 +231,7 @@ fn build(design: &Design, res: Resolution, sector: bool) -> BalloonMesh {
 /// outside; the diagonal rule of the module docs.
 fn cell_triangles(i: usize, j: usize, k: usize) -> [[(usize, usize); 3]; 2] {
     let jm = if j < k { j } else { 2 * k - 1 - j };
-    let slash = ((i + jm) % 2 == 0) ^ (j >= k);
+    let slash = (i + jm).is_multiple_of(2) ^ (j >= k);
     let (a, b, c, d) = ((i, j), (i, j + 1), (i + 1, j + 1), (i + 1, j));
     if slash {
         [[a, b, c], [a, c, d]]

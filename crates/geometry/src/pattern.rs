@@ -67,7 +67,7 @@ pub fn arc_width(chord: f64, alpha: f64) -> f64 {
 /// `[1, π/2)` (shorter than the chord, or a bulge of 180° or more).
 pub fn bulge_angle_from_width(chord: f64, width: f64) -> Option<f64> {
     let ratio = width / chord;
-    if !(ratio >= 1.0 && ratio < PI / 2.0) {
+    if !(1.0..PI / 2.0).contains(&ratio) {
         return None;
     }
     let (mut lo, mut hi) = (0.0_f64, PI / 2.0);

@@ -48,14 +48,14 @@ impl Resolution {
     /// Checked constructor.
     pub fn new(divisions: usize, half_lobe_triangles: usize) -> Result<Self, MeshError> {
         let given = format!("{divisions}x{half_lobe_triangles}");
-        if divisions < 2 || divisions % 2 != 0 {
+        if divisions < 2 || !divisions.is_multiple_of(2) {
             return Err(MeshError::Resolution {
                 given,
                 problem: "the number of divisions along the gore must be even and at least 2"
                     .into(),
             });
         }
-        if half_lobe_triangles < 2 || half_lobe_triangles % 2 != 0 {
+        if half_lobe_triangles < 2 || !half_lobe_triangles.is_multiple_of(2) {
             return Err(MeshError::Resolution {
                 given,
                 problem: "the number of triangles across half a lobe must be even and at least 2"
