@@ -11,6 +11,8 @@ use std::path::Path;
 use serde_json::{Value, json};
 
 use crate::error::{CoreError, Result};
+use crate::measure::StrainEnergy;
+use crate::procedure::inflate::{InflateConfig, Inflation, Symmetry};
 use crate::procedure::shear::{ShearMethod, ShearResult, wong_pellegrino};
 
 /// Which shear case was run (the names the user gave, for the summary).
@@ -85,5 +87,43 @@ impl ShearResult {
             .map_err(err)?;
         }
         f.flush().map_err(err)
+    }
+}
+
+impl Inflation {
+    /// The summary of `cleft inflate --json`: the case (`design`, `symmetry` "sector" | "hull",
+    /// `resolution` "MxQ", the load `dp_bottom_Pa`, `gradient_Pa_m`, `gravity_m_s2`), the final
+    /// shape (`volume_m3`, `height_m`, `extent_m`, `max_radius_m`), the strain energy (total,
+    /// film, tendon, and `strain_energy_hull_check_J` of the full hull evaluated from the
+    /// replicated positions — `hull_energy`, from [`Inflation::hull_state`]),
+    /// `equator_tendon_force_N`, `cyclic_asymmetry_m`, the triangle counts, `converged`,
+    /// `iterations`, `wall_s` and the per-step table `steps`.
+    pub fn summary_json(&self, cfg: &InflateConfig, hull_energy: &StrainEnergy) -> Value {
+        let s = &self.summary;
+        let res = cfg.resolution;
+        json!({
+            "design": s.design,
+            "symmetry": match cfg.symmetry { Symmetry::HalfLobeSector => "sector", Symmetry::FullHull => "hull" },
+            "resolution": format!("{}x{}", res.divisions, res.half_lobe_triangles),
+            "dp_bottom_Pa": cfg.dp_bottom,
+            "gradient_Pa_m": cfg.gradient,
+            "gravity_m_s2": cfg.gravity,
+            "volume_m3": s.shape.volume_m3,
+            "strain_energy_J": s.strain.total_j,
+            "strain_energy_film_J": s.strain.film_j,
+            "strain_energy_tendon_J": s.strain.tendon_j,
+            "strain_energy_hull_check_J": hull_energy.total_j,
+            "height_m": s.shape.height_m,
+            "extent_m": s.shape.extent_m,
+            "max_radius_m": s.shape.max_radius_m,
+            "equator_tendon_force_N": s.equator_tendon_force_n,
+            "cyclic_asymmetry_m": s.cyclic_asymmetry_m,
+            "n_triangles": s.n_triangles,
+            "n_triangles_solved": s.n_triangles_solved,
+            "converged": s.converged,
+            "iterations": s.iterations,
+            "wall_s": s.wall_s,
+            "steps": s.steps,
+        })
     }
 }

@@ -11,7 +11,16 @@ fn shear_mcap_and_vtu_are_readable() {
     let dir = std::env::temp_dir().join(format!("cleft-shear-record-{}", std::process::id()));
     let cfg = ShearConfig::isotropic(300, ShearMethod::Explicit);
     let (model, _, _) = rectangle_model(&cfg).unwrap();
-    let mut rec = RecordObserver::create(&dir, "shear", &model, RecordOptions { vtu_every: 10, ..Default::default() }).unwrap();
+    let mut rec = RecordObserver::create(
+        &dir,
+        "shear",
+        &model,
+        RecordOptions {
+            vtu_every: 10,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let (_sim, _r) = run_shear(&cfg, &mut rec).unwrap();
     assert!(rec.frames() >= 40, "frames {}", rec.frames());
     let paths = rec.finish(true, "").unwrap();
@@ -19,7 +28,10 @@ fn shear_mcap_and_vtu_are_readable() {
     assert!(paths.contains(&mcap) && mcap.exists());
     let py = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../.venv/bin/python");
     if !py.exists() {
-        eprintln!("SKIPPED python half: {} missing (run scripts/test-all)", py.display());
+        eprintln!(
+            "SKIPPED python half: {} missing (run scripts/test-all)",
+            py.display()
+        );
         return;
     }
     let script = format!(
@@ -43,7 +55,16 @@ print("ok", n, len(vtus))
         d = dir.display(),
         nn = model.n_nodes()
     );
-    let out = std::process::Command::new(py).arg("-c").arg(script).output().unwrap();
-    assert!(out.status.success(), "python: {}\n{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let out = std::process::Command::new(py)
+        .arg("-c")
+        .arg(script)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "python: {}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

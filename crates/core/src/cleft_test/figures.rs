@@ -1,0 +1,178 @@
+//! PNG figures of a clefting test: unwrapped θ–z maps (θ and z of each material point in the
+//! symmetric state, so the surface is unrolled the same way for every run) of the meridional
+//! and hoop true stress and of `Δr` at the end, the tendon forces along the cleft seam and the
+//! seam opposite it, and the energy history of the test.
+
+use std::path::{Path, PathBuf};
+
+use crate::cleft_test::procedure::CleftTest;
+use crate::error::{CoreError, Result};
+use crate::record::figure::{HeatMap, LinePlot, Series, splat_to_grid};
+
+fn out(e: crate::record::RecordError) -> CoreError {
+    CoreError::Output(e.to_string())
+}
+
+/// Grid columns across the unrolled circumference: two per lobe half-interval of the mesh so
+/// each lobe's crown and seams are resolved, between 180 and 1600.
+fn grid_size(t: &CleftTest) -> (usize, usize) {
+    let m = &t.balloon.mesh;
+    let nx = (2 * m.lobes * 2 * m.half_lobe_intervals.max(1)).clamp(180, 1600);
+    let ny = (2 * m.divisions).clamp(60, 400);
+    (nx, ny)
+}
+
+fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = v
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+    if lo < hi {
+        (lo, hi)
+    } else {
+        (lo - 0.5, lo + 0.5)
+    }
+}
+
+/// Writes the figures into `dir`; returns their paths.
+pub fn write_figures(t: &CleftTest, dir: &Path) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CoreError::Output(format!("{}: {e}", dir.display())))?;
+    let f = &t.fields;
+    let tris = &t.balloon.mesh.triangles;
+    let (nx, ny) = grid_size(t);
+    let deg = 180.0 / std::f64::consts::PI;
+    // element centroids in the symmetric cylindrical frame
+    let (mut te, mut ze) = (
+        Vec::with_capacity(tris.len()),
+        Vec::with_capacity(tris.len()),
+    );
+    for tri in tris {
+        let c: Vec<[f64; 3]> = tri.iter().map(|&n| f.cyl_sym[n as usize]).collect();
+        // mean of the azimuths on the unit circle (a triangle may straddle ±180°)
+        let (sx, sy) = c
+            .iter()
+            .fold((0.0, 0.0), |(a, b), p| (a + p[1].cos(), b + p[1].sin()));
+        te.push(sy.atan2(sx) * deg);
+        ze.push((c[0][2] + c[1][2] + c[2][2]) / 3.0);
+    }
+    let tn: Vec<f64> = f.cyl_sym.iter().map(|p| p[1] * deg).collect();
+    let zn: Vec<f64> = f.cyl_sym.iter().map(|p| p[2]).collect();
+    let x_range = (-180.0, 180.0);
+    let y_range = range(zn.iter().copied());
+    let mut paths = Vec::new();
+    let mut map =
+        |name: &str, title: &str, label: &str, x: &[f64], y: &[f64], v: &[f64]| -> Result<()> {
+            let grid = splat_to_grid(x, y, v, x_range, y_range, nx, ny);
+            let path = dir.join(name);
+            HeatMap {
+                title,
+                x_label: "theta (deg, symmetric state)",
+                y_label: "z (m, symmetric state)",
+                colorbar_label: label,
+                x_range,
+                y_range,
+                nx,
+                ny,
+                values: &grid,
+                value_range: None,
+            }
+            .write_png(&path)
+            .map_err(out)?;
+            paths.push(path);
+            Ok(())
+        };
+    let merid: Vec<f64> = f.stress_cleft.iter().map(|s| s[0] * 1e-6).collect();
+    let hoop: Vec<f64> = f.stress_cleft.iter().map(|s| s[1] * 1e-6).collect();
+    map(
+        "meridional_stress.png",
+        "Meridional stress at the end",
+        "MPa",
+        &te,
+        &ze,
+        &merid,
+    )?;
+    map(
+        "hoop_stress.png",
+        "Hoop stress at the end",
+        "MPa",
+        &te,
+        &ze,
+        &hoop,
+    )?;
+    map(
+        "delta_r.png",
+        "Radial displacement from the symmetric state",
+        "m",
+        &tn,
+        &zn,
+        &f.displacement.dr,
+    )?;
+
+    let station = |n: usize| -> Vec<f64> { (0..n).map(|i| i as f64).collect() };
+    let cleft = f
+        .tendon_force_cleft
+        .get(f.cleft_seam)
+        .cloned()
+        .unwrap_or_default();
+    let away = f
+        .tendon_force_cleft
+        .get(f.away_seam)
+        .cloned()
+        .unwrap_or_default();
+    let sym = f
+        .tendon_force_sym
+        .get(f.cleft_seam)
+        .cloned()
+        .unwrap_or_default();
+    let (xc, xa, xs) = (
+        station(cleft.len()),
+        station(away.len()),
+        station(sym.len()),
+    );
+    let path = dir.join("tendon_forces.png");
+    LinePlot {
+        title: "Tendon force, bottom to top",
+        x_label: "bar along the tendon",
+        y_label: "force (N)",
+        series: &[
+            Series {
+                label: "cleft seam",
+                x: &xc,
+                y: &cleft,
+            },
+            Series {
+                label: "opposite seam",
+                x: &xa,
+                y: &away,
+            },
+            Series {
+                label: "symmetric",
+                x: &xs,
+                y: &sym,
+            },
+        ],
+    }
+    .write_png(&path)
+    .map_err(out)?;
+    paths.push(path);
+
+    let it: Vec<f64> = f.energy_history.iter().map(|r| r.0 as f64).collect();
+    let strain: Vec<f64> = f.energy_history.iter().map(|r| r.1).collect();
+    let path = dir.join("energy_history.png");
+    LinePlot {
+        title: "Strain energy through the test",
+        x_label: "iteration",
+        y_label: "strain energy (J)",
+        series: &[Series {
+            label: "strain",
+            x: &it,
+            y: &strain,
+        }],
+    }
+    .write_png(&path)
+    .map_err(out)?;
+    paths.push(path);
+    Ok(paths)
+}
