@@ -1,13 +1,13 @@
 //! `cleft._cleft.inflate`: the symmetric inflation (PROCEDURES.md §2) of a design given as a path
-//! or a dict, run with the GIL released; the summary is the core's `InflateSummary` serialised,
-//! the arrays the solved model's final state and the full hull replicated from it.
+//! or a dict, run with the GIL released, like `cleft inflate`: the summary is the core's
+//! `Inflation::summary_json` (the CLI's `--json`), the arrays the full hull at the end.
 
 use std::path::{Path, PathBuf};
 
 use cleft_core::CoreError;
 use cleft_core::geometry::{Design, Resolution};
-use cleft_core::measure::tendon_forces;
-use cleft_core::observer::{Observer, Observers};
+use cleft_core::measure::{strain_energy, tendon_forces};
+use cleft_core::observer::{Frame, Observer, Observers};
 use cleft_core::procedure::inflate::{self as core_inflate, InflateConfig, Symmetry};
 use cleft_core::record_observer::{RecordObserver, RecordOptions};
 use pyo3::prelude::*;
@@ -17,17 +17,17 @@ use crate::convert::{self, FilmArrays, flatten, json_to_py, matrix, vector};
 use crate::errors;
 use crate::observer::PyProgress;
 
-/// Plain data built while detached.
+/// Plain data built while detached (the arrays are those of the full hull: for a sector run,
+/// replicated and evaluated once as a hull model, as `cleft inflate` does for `hull.mcap`).
 struct InflateOut {
     summary: serde_json::Value,
+    converged: bool,
     files: Vec<String>,
     initial_positions: Vec<f64>,
     positions: Vec<f64>,
     triangles: Vec<u32>,
     bars: Vec<u32>,
     film: FilmArrays,
-    hull_positions: Vec<f64>,
-    hull_triangles: Vec<u32>,
     tendon_forces: Vec<Vec<f64>>,
 }
 
@@ -100,38 +100,52 @@ fn run_detached(
             return Err(e);
         }
     };
-    let summary = serde_json::to_value(&inf.summary)
-        .map_err(|e| CoreError::Output(format!("inflation summary: {e}")))?;
+    let s = &inf.summary;
+    let (hull, hull_sim) = inf.hull_state(design, cfg.options)?;
+    let hull_energy = strain_energy(&hull, &hull_sim);
     let mut files = Vec::new();
-    if let Some(mut r) = rec {
-        let s = &inf.summary;
-        r.summary("volume_m3", &format!("{}", s.shape.volume_m3));
-        r.summary("converged", &format!("{}", s.converged));
-        let complete = s.converged;
-        files.extend(r.finish(complete, if complete { "" } else { "not converged" })?);
+    if let (Some(mut r), Some(dir)) = (rec, out) {
+        // the same files and summary records as `cleft inflate --out`
+        r.summary("volume_m3", &s.shape.volume_m3.to_string());
+        r.summary("strain_energy_J", &s.strain.total_j.to_string());
+        r.summary("converged", &s.converged.to_string());
+        let reason = if s.converged { "" } else { "not converged" };
+        files.extend(r.finish(s.converged, reason)?);
+        if cfg.symmetry == Symmetry::HalfLobeSector {
+            let mut h = RecordObserver::create(dir, "hull", &hull.model, RecordOptions::default())?;
+            let e = hull_sim.energies;
+            h.on_frame(&Frame {
+                step_index: 0,
+                step_name: "replicated hull",
+                iteration: 0,
+                time: hull_sim.state.time,
+                progress: 1.0,
+                model: &hull.model,
+                state: &hull_sim.state,
+                fields: &hull_sim.fields,
+                energies: &e,
+                residual: None,
+            });
+            files.extend(h.finish(true, "")?);
+        }
     }
-    let hull_triangles = match &inf.sector {
-        Some(s) => flatten(&s.hull.triangles),
-        None => flatten(&inf.balloon.mesh.triangles),
-    };
     Ok(InflateOut {
-        summary,
+        summary: inf.summary_json(cfg, &hull_energy),
+        converged: s.converged,
         files: files.iter().map(|p| p.display().to_string()).collect(),
-        initial_positions: flatten(&inf.sim.model.x0),
-        positions: flatten(&inf.sim.state.x),
-        triangles: flatten(&inf.sim.model.triangles.nodes),
-        bars: flatten(&inf.sim.model.bars.nodes),
-        film: FilmArrays::new(&inf.sim),
-        hull_positions: flatten(&inf.hull_positions()),
-        hull_triangles,
-        tendon_forces: tendon_forces(&inf.balloon, &inf.sim),
+        initial_positions: flatten(&hull_sim.model.x0),
+        positions: flatten(&hull_sim.state.x),
+        triangles: flatten(&hull_sim.model.triangles.nodes),
+        bars: flatten(&hull_sim.model.bars.nodes),
+        film: FilmArrays::new(&hull_sim),
+        tendon_forces: tendon_forces(&hull, &hull_sim),
     })
 }
 
 /// `_cleft.inflate(...)` → dict with `summary`, the arrays, `tendon_forces`, `files`; see
 /// `cleft.inflate` for the arguments.
 #[pyfunction]
-#[pyo3(signature = (design, resolution, symmetry, dp_bottom, gradient, gravity, hold_steps, out, progress))]
+#[pyo3(signature = (design, resolution, symmetry, dp_bottom, gradient, gravity, hold, pattern, out, progress))]
 fn inflate<'py>(
     py: Python<'py>,
     design: &Bound<'py, PyAny>,
@@ -140,11 +154,15 @@ fn inflate<'py>(
     dp_bottom: Option<f64>,
     gradient: Option<f64>,
     gravity: Option<f64>,
-    hold_steps: i64,
+    hold: i64,
+    pattern: Option<&str>,
     out: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let d = convert::design(py, design)?;
+    let mut d = convert::design(py, design)?;
+    if let Some(p) = pattern {
+        d = d.with_alternative(p).map_err(|e| errors::design(py, e))?;
+    }
     let res: Resolution = resolution
         .parse()
         .map_err(|e| errors::mesh(py, "resolution", e))?;
@@ -178,12 +196,12 @@ fn inflate<'py>(
     )? {
         cfg.gravity = v;
     }
-    cfg.hold_steps = usize::try_from(hold_steps).map_err(|_| {
+    cfg.hold_steps = usize::try_from(hold).map_err(|_| {
         errors::input(
             py,
-            Some("hold_steps"),
+            Some("hold"),
             None,
-            format!("{hold_steps}: give 0 or more constant-load restarts"),
+            format!("{hold}: give 0 or more constant-load restarts"),
         )
     })?;
     let mut obs = PyProgress::new(progress);
@@ -199,8 +217,6 @@ fn inflate<'py>(
     r.set_item("triangles", matrix(py, o.triangles, 3))?;
     r.set_item("bars", matrix(py, o.bars, 2))?;
     o.film.into_dict(py, &r)?;
-    r.set_item("hull_positions", matrix(py, o.hull_positions, 3))?;
-    r.set_item("hull_triangles", matrix(py, o.hull_triangles, 3))?;
     let tf = PyList::empty(py);
     for f in o.tendon_forces {
         tf.append(vector(py, f))?;
@@ -208,6 +224,7 @@ fn inflate<'py>(
     r.set_item("tendon_forces", tf)?;
     r.set_item("files", o.files)?;
     r.set_item("progress_calls", obs.calls)?;
+    r.set_item("converged", o.converged)?;
     Ok(r)
 }
 

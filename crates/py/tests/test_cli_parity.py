@@ -1,8 +1,9 @@
-"""The same scenario through the CLI (``cleft shear ... --json``) and through Python
-(``cleft.shear(...).summary``) gives identical summaries: the same keys and the same values, bit
-for bit, except the wall-clock timing ``wall_s``. Both doors build the summary with the core's
-``ShearResult::summary``; the solver is deterministic (the same bits for any thread count and
-build profile), so any difference is a difference in what the two doors run.
+"""The same scenario through the CLI (``cleft shear|inflate ... --json``) and through Python
+(``cleft.shear(...).summary``, ``cleft.inflate(...).summary``) gives identical summaries: the
+same keys and the same values, bit for bit, except the wall-clock timings ``wall_s``. The
+summaries are built by the core (``ShearResult::summary``, ``Inflation::summary_json``); the
+solver is deterministic (the same bits for any thread count and build profile), so any difference
+is a difference in what the two doors run.
 
 The binary is ``$CLEFT_BIN`` (``scripts/test-all`` sets it), default ``target/release/cleft``;
 it is built with ``cargo build --release -p cleft-cli`` if missing.
@@ -34,17 +35,27 @@ def cli() -> Path:
     return exe
 
 
-def cli_summary(exe: Path, args: list[str], cwd: Path) -> dict:
+def cli_summary(exe: Path, args: list[str], cwd: Path, command: str = "shear") -> dict:
     p = subprocess.run(
-        [str(exe), "shear", *args, "--json"], cwd=cwd, capture_output=True, text=True
+        [str(exe), command, *args, "--json"], cwd=cwd, capture_output=True, text=True
     )
     assert p.returncode == 0, p.stderr
     return json.loads(p.stdout)
 
 
+def without_timings(v):
+    """The value with every ``wall_s`` removed, at any depth (per-step tables have them too)."""
+    if isinstance(v, dict):
+        return {k: without_timings(x) for k, x in v.items() if k not in TIMINGS}
+    if isinstance(v, list):
+        return [without_timings(x) for x in v]
+    return v
+
+
 def assert_identical(a: dict, b: dict) -> None:
     assert set(a) == set(b), f"keys differ: {set(a) ^ set(b)}"
-    for k in sorted(set(a) - TIMINGS):
+    a, b = without_timings(a), without_timings(b)
+    for k in sorted(a):
         assert a[k] == b[k], f"{k}: CLI {a[k]!r} vs Python {b[k]!r}"
 
 
@@ -82,3 +93,23 @@ def test_defaults_are_the_same(cli, tmp_path):
     a = cli_summary(cli, ["--triangles", "200"], ROOT)
     b = cleft.shear(triangles=200).summary
     assert_identical(a, b)
+
+
+@pytest.mark.parametrize(
+    "args, kwargs",
+    [
+        (["--resolution", "12x2"], dict(resolution="12x2")),
+        (
+            ["--resolution", "8x2", "--dp-bottom", "15", "--gradient", "0.3", "--gravity", "0",
+             "--hold", "1"],
+            dict(resolution="8x2", dp_bottom=15.0, gradient=0.3, gravity=0.0, hold=1),
+        ),
+    ],
+    ids=["test-48-sector", "test-48-overrides-hold"],
+)
+def test_inflate_cli_and_python_give_identical_summaries(cli, args, kwargs):
+    design = ROOT / "data" / "designs" / "test-48.toml"
+    a = cli_summary(cli, [str(design), *args], ROOT, command="inflate")
+    b = cleft.inflate(design, **kwargs).summary
+    assert_identical(a, b)
+    assert b["converged"] and b["volume_m3"] > 0

@@ -182,21 +182,23 @@ def test_inflate_nasa_b1_sector_matches_reference_volume_and_energy():
     # 45.84 J (25%); tendon force ≈ 32 N at the equator (independent model)
     r = cleft.inflate(DESIGNS / "nasa-b1.toml", resolution="coarse", symmetry="sector")
     s = r.summary
-    assert s["converged"] is True
+    assert s["converged"] is True and s["symmetry"] == "sector" and s["resolution"] == "34x2"
     assert [st["name"] for st in s["steps"]] == ["uniform pressure", "gradient and gravity"]
-    assert s["shape"]["volume_m3"] == pytest.approx(6876.0, rel=0.015)
-    assert s["strain"]["total_j"] == pytest.approx(45.84, rel=0.25)
-    assert s["equator_tendon_force_n"] == pytest.approx(32.0, rel=0.3)
-    # the replicated hull encloses the reported volume (computed here from the arrays)
-    assert r.hull_triangles.shape[0] == s["n_triangles"]
-    assert _closed_volume(r.hull_positions, r.hull_triangles) == pytest.approx(
-        s["shape"]["volume_m3"], rel=1e-3
-    )
-    # the solved sector: one tendon (the seam on a mirror plane), arrays of the right shapes
-    m = s["n_triangles_solved"]
-    assert r.triangles.shape == (m, 3) and r.state.shape == (m,)
-    assert r.stress_cauchy_local.shape == (m, 3)
-    assert len(r.tendon_forces) == 1 and np.all(r.tendon_forces[0] > 0)
+    assert s["volume_m3"] == pytest.approx(6876.0, rel=0.015)
+    assert s["strain_energy_J"] == pytest.approx(45.84, rel=0.25)
+    assert s["equator_tendon_force_N"] == pytest.approx(32.0, rel=0.3)
+    # the replicated hull evaluated as a hull has the sector's energy
+    assert s["strain_energy_hull_check_J"] == pytest.approx(s["strain_energy_J"], rel=1e-6)
+    # the hull arrays enclose the reported volume (computed here from the arrays)
+    assert r.triangles.shape == (s["n_triangles"], 3)
+    assert _closed_volume(r.positions, r.triangles) == pytest.approx(s["volume_m3"], rel=1e-3)
+    m = s["n_triangles"]
+    assert r.state.shape == (m,) and r.stress_cauchy_local.shape == (m, 3)
+    assert r.positions.shape == r.initial_positions.shape
+    # 200 tendons, all in tension, the same force on every tendon (cyclic symmetry)
+    assert len(r.tendon_forces) == 200
+    f = np.array(r.tendon_forces)
+    assert np.all(f > 0) and np.allclose(f, f[0], rtol=1e-9)
     assert r.to_dict()["design"] == "nasa-b1"
 
 
@@ -215,7 +217,7 @@ def test_inflate_design_dict_is_the_same_run_as_the_file():
 
 def test_inflate_progress_and_overrides():
     seen = []
-    base = cleft.inflate(DESIGNS / "test-48.toml", resolution="12x2", hold_steps=1)
+    base = cleft.inflate(DESIGNS / "test-48.toml", resolution="12x2", hold=1)
     r = cleft.inflate(
         DESIGNS / "test-48.toml", resolution="12x2", dp_bottom=20.0, progress=seen.append
     )
@@ -224,8 +226,9 @@ def test_inflate_progress_and_overrides():
     assert steps == ["uniform pressure", "gradient and gravity"]
     assert [st["name"] for st in base.summary["steps"]][-1] == "hold 1"
     # a higher pressure stretches the film more: more strain energy, more volume
-    assert r.summary["strain"]["total_j"] > base.summary["strain"]["total_j"]
-    assert r.summary["shape"]["volume_m3"] > base.summary["shape"]["volume_m3"]
+    assert r.summary["dp_bottom_Pa"] == 20.0
+    assert r.summary["strain_energy_J"] > base.summary["strain_energy_J"]
+    assert r.summary["volume_m3"] > base.summary["volume_m3"]
 
 
 def _test48_dict():
@@ -244,7 +247,8 @@ def _test48_dict():
         (lambda d: None, {"symmetry": "quarter"}, "symmetry"),
         (lambda d: None, {"gradient": -1.0}, "gradient"),
         (lambda d: None, {"dp_bottom": float("nan")}, "dp_bottom"),
-        (lambda d: None, {"hold_steps": -1}, "hold_steps"),
+        (lambda d: None, {"hold": -1}, "hold"),
+        (lambda d: None, {"pattern": "nope"}, None),
     ],
 )
 def test_inflate_bad_input_names_the_field(change, kwargs, field):
@@ -253,6 +257,9 @@ def test_inflate_bad_input_names_the_field(change, kwargs, field):
     with pytest.raises(cleft.InputError) as ei:
         cleft.inflate(d, **{"resolution": "12x2", **kwargs})
     assert ei.value.field == field
+    if field is None:  # an unknown alternative pattern: the message names it
+        assert "nope" in str(ei.value)
+        return
     assert field.split(".")[-1] in str(ei.value)
     if "." in field or field == "lobes":
         assert ei.value.path == "<design dict>"

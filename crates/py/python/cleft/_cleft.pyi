@@ -35,7 +35,8 @@ def inflate(
     dp_bottom: Optional[float],
     gradient: Optional[float],
     gravity: Optional[float],
-    hold_steps: int,
+    hold: int,
+    pattern: Optional[str],
     out: Optional[str],
     progress: _Progress,
 ) -> Dict[str, Any]:

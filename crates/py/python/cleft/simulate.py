@@ -28,6 +28,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Union
 import numpy as np
 
 from . import _cleft
+from .errors import DivergedError
 
 __all__ = ["ShearResult", "shear", "InflateResult", "inflate"]
 
@@ -142,22 +143,22 @@ def shear(
 class InflateResult:
     """A symmetric inflation (PROCEDURES.md §2).
 
-    ``summary``: the core's inflation summary — ``design``, ``symmetry``, ``shape``
-    (``volume_m3``, ``height_m``, ``extent_m``, ``max_radius_m`` of the full hull), ``strain``
-    (``film_j``, ``tendon_j``, ``total_j``), ``equator_tendon_force_n``, ``n_triangles`` (full
-    hull), ``n_triangles_solved``, ``converged``, ``iterations``, ``wall_s`` and ``steps`` (per
-    step: ``name``, ``converged``, ``iterations``, ``residual``, ``volume_m3``,
-    ``strain_energy_j``, ``wall_s``). A step that misses its tolerance ends the procedure with
-    ``converged = False`` (no exception: the state and the figures so far are returned).
+    ``summary``: the keys of ``cleft inflate --json`` — the case (``design``, ``symmetry``,
+    ``resolution``, ``dp_bottom_Pa``, ``gradient_Pa_m``, ``gravity_m_s2``), the final shape of
+    the whole hull (``volume_m3``, ``height_m``, ``extent_m``, ``max_radius_m``), the strain
+    energy (``strain_energy_J``, ``…_film_J``, ``…_tendon_J``, and ``strain_energy_hull_check_J``
+    of the full hull evaluated from the replicated positions), ``equator_tendon_force_N``,
+    ``cyclic_asymmetry_m``, ``n_triangles`` (hull), ``n_triangles_solved``, ``converged``,
+    ``iterations``, ``wall_s`` and ``steps`` (per step: ``name``, ``converged``, ``iterations``,
+    ``residual``, ``volume_m3``, ``strain_energy_j``, ``wall_s``).
 
-    Arrays of the solved model (the half-lobe sector, or the hull): ``initial_positions``,
-    ``positions`` (n, 3) m; ``triangles`` (m, 3) and ``bars`` (b, 2) uint32; the film stresses
-    ``stress_pk2`` (m, 3) in the element axes (1 meridional, 2 hoop), ``principal_pk2`` (m, 2),
-    ``stress_cauchy_local`` (m, 3) ``(σ_mm, σ_hh, σ_mh)`` Pa, ``state`` (m,) uint8 (0 taut,
-    1 wrinkled, 2 slack), ``angle`` (m,) rad. The full hull: ``hull_positions`` (N, 3)
-    (replicated from a sector by rotation and mirroring) and ``hull_triangles`` (M, 3).
-    ``tendon_forces``: per seam of the solved model, the axial force (N) of every bar from bottom
-    to top (a sector's half tendon doubled back to the whole tendon).
+    Arrays of the full hull at the end (for a sector run: replicated by rotation and mirroring
+    and evaluated once as a hull model): ``initial_positions``, ``positions`` (n, 3) m;
+    ``triangles`` (m, 3) and ``bars`` (b, 2) uint32; the film stresses ``stress_pk2`` (m, 3) in
+    the element axes (1 meridional, 2 hoop), ``principal_pk2`` (m, 2), ``stress_cauchy_local``
+    (m, 3) ``(σ_mm, σ_hh, σ_mh)`` Pa, ``state`` (m,) uint8 (0 taut, 1 wrinkled, 2 slack),
+    ``angle`` (m,) rad. ``tendon_forces``: per tendon (seam), the axial force (N) of every bar
+    from bottom to top.
     """
 
     summary: Dict[str, Any]
@@ -170,8 +171,6 @@ class InflateResult:
     stress_cauchy_local: np.ndarray
     state: np.ndarray
     angle: np.ndarray
-    hull_positions: np.ndarray
-    hull_triangles: np.ndarray
     tendon_forces: List[np.ndarray]
     out: Optional[Path] = None
     files: List[Path] = field(default_factory=list)
@@ -183,35 +182,42 @@ class InflateResult:
 
     def __repr__(self) -> str:
         s = self.summary
-        v = s.get("shape", {}).get("volume_m3")
         return (
-            f"InflateResult({s.get('design')!r}, {s.get('symmetry')}, "
-            f"volume_m3={v:.6g}, converged={s.get('converged')})"
+            f"InflateResult({s.get('design')!r}, {s.get('symmetry')}, {s.get('resolution')}, "
+            f"volume_m3={s.get('volume_m3'):.6g}, converged={s.get('converged')})"
         )
 
 
 def inflate(
     design: DesignLike,
     resolution: str = "coarse",
-    symmetry: str = "sector",
     dp_bottom: Optional[float] = None,
     gradient: Optional[float] = None,
     gravity: Optional[float] = None,
-    hold_steps: int = 0,
+    *,
+    symmetry: str = "sector",
+    pattern: Optional[str] = None,
+    hold: int = 0,
     out: Optional[Union[str, Path]] = None,
     progress: Optional[Progress] = None,
 ) -> InflateResult:
-    """Inflate a design symmetrically (PROCEDURES.md §2): uniform ``Δp_D``, then the gradient
-    and gravity, then ``hold_steps`` constant-load restarts, each relaxed to equilibrium.
+    """Inflate a design symmetrically (PROCEDURES.md §2), like ``cleft inflate``: uniform
+    ``Δp_D``, then the gradient and gravity, then ``hold`` constant-load restarts, each relaxed to
+    equilibrium; ``summary`` equals the CLI's ``--json`` output.
 
     ``design``: the path of a design TOML file (``data/designs/*.toml``) or a dict with the same
     fields (checked by the same loader; errors name the dotted field). ``resolution``:
     ``coarse``, ``medium``, ``thesis``, ``fine`` or ``"MxQ"`` (divisions along the gore ×
-    triangles across half a lobe, both even). ``symmetry``: ``"sector"`` (half a lobe between
-    mirror planes, replicated; hundreds of times cheaper) or ``"hull"``. ``dp_bottom`` (Pa),
-    ``gradient`` (Pa/m), ``gravity`` (m/s²): override the design's ``[test_load]``. ``out``: a
-    folder that receives ``inflate.mcap`` and the VTU series ``inflate_*.vtu`` + ``inflate.pvd``.
-    ``progress``: a callback, see the module docs.
+    triangles across half a lobe, both even). ``dp_bottom`` (Pa), ``gradient`` (Pa/m),
+    ``gravity`` (m/s²): override the design's ``[test_load]``. ``symmetry``: ``"sector"`` (half a
+    lobe between mirror planes, replicated; hundreds of times cheaper) or ``"hull"``.
+    ``pattern``: one of the design's alternative lobe patterns. ``out``: a folder that receives
+    ``inflate.mcap`` and ``inflate_*.vtu`` + ``inflate.pvd`` of the solved model and, for a
+    sector run, ``hull.mcap`` + ``hull_*.vtu`` of the replicated hull. ``progress``: a callback,
+    see the module docs.
+
+    A step that misses its tolerance raises :class:`cleft.DivergedError` (the CLI exits 1);
+    its ``result`` attribute holds the :class:`InflateResult` reached so far.
     """
     if isinstance(design, os.PathLike):
         design = os.fspath(design)
@@ -222,9 +228,21 @@ def inflate(
         dp_bottom,
         gradient,
         gravity,
-        hold_steps,
+        hold,
+        pattern,
         None if out is None else str(out),
         progress,
     )
     files = [Path(p) for p in raw.pop("files")]
-    return InflateResult(out=None if out is None else Path(out), files=files, **raw)
+    converged = raw.pop("converged")
+    result = InflateResult(out=None if out is None else Path(out), files=files, **raw)
+    if not converged:
+        bad = [s for s in result.summary["steps"] if not s["converged"]]
+        step = bad[0] if bad else {"name": "?", "residual": None}
+        err = DivergedError(
+            f"the inflation did not converge: step {step['name']!r} stopped at relative "
+            f"residual {step['residual']}; the state reached is in .result"
+        )
+        err.result = result  # type: ignore[attr-defined]
+        raise err
+    return result
