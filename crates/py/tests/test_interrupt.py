@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import signal
 import threading
+from pathlib import Path
 
 import pytest
 
@@ -70,3 +71,31 @@ def test_finished_run_is_complete(tmp_path):
     rows = (tmp_path / "force_history.csv").read_text().splitlines()
     assert rows[0].startswith("time_s,displacement_m,shear_force_N")
     assert len(rows) - 1 == len(r.history["time"])
+
+
+DESIGN = Path(__file__).resolve().parents[3] / "data" / "designs" / "test-48.toml"
+
+
+def test_keyboard_interrupt_during_inflation(tmp_path):
+    def ctrl_c(d):
+        if d["step"] == "gradient and gravity":
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        cleft.inflate(DESIGN, resolution="12x2", out=tmp_path, progress=ctrl_c)
+    run = cleft.read_run(tmp_path / "inflate.mcap")
+    assert run.summary["complete"] == "false" and run.summary["reason"] == "interrupted"
+    assert run.summary["step.uniform pressure"].endswith("converged true")
+    # the replicated hull is written only for a finished run
+    assert not (tmp_path / "hull.mcap").exists()
+
+
+def test_finished_inflation_files(tmp_path):
+    r = cleft.inflate(DESIGN, resolution="12x2", out=tmp_path)
+    assert {p.name for p in r.files} == {"inflate.mcap", "inflate.pvd", "hull.mcap", "hull.pvd"}
+    run = cleft.read_run(tmp_path / "inflate.mcap")
+    assert run.complete
+    assert float(run.summary["volume_m3"]) == r.summary["volume_m3"]
+    hull = cleft.read_run(tmp_path / "hull.mcap")
+    assert hull.complete and len(hull.triangles) == r.summary["n_triangles"]
+    assert abs(hull.positions[-1] - r.positions).max() == 0.0
