@@ -15,7 +15,23 @@
 //! the band in which the endpoint's own vertex–edge contact is also within the gap), and
 //! `q = 1 − (d₁·d₂)²/(|d₁|²|d₂|²) = sin²θ` with `q₀ = 0.05` (θ ≈ 13°: below it the crossing
 //! point runs along the edges faster than the pair force can follow, see the module tests).
-//! The pair energy is `w·½k(g−d)²` and its force the exact gradient, including `−½k(g−d)²∇w`.
+//!
+//! Edge–edge pairs are further needed only where both edges are *ridges*. The region on one
+//! side of a locally flat or concave (valley) surface is convex, so a straight edge whose two
+//! ends are held off that surface by their vertex–triangle pairs cannot reach it in between;
+//! only across a convex ridge (or a free edge of the film, which one can go round) can an
+//! edge slip between vertices, and only where the other edge is a ridge too are its own ends
+//! not enough (a flat or valley patch around an edge holds it by its vertices likewise).
+//! Each edge therefore carries a bend weight `b(e) = ψ(c/c₀)`, `c = 1 − n₁·n₂` the bend of its
+//! two faces (`n` oriented consistently through the edge), `c₀ = 1 − cos 20°` (a 20° bend has
+//! full weight; a 20° ridge rises (L/2)·sin 10° ≈ 0.09 L over the chord of an edge of length L
+//! spanning it, beyond which the edge's own vertex pairs can no longer be relied on for a gap
+//! of ≈ L/5), and `b = 1` on a free edge (one face). The pair weight is `w·b(E)·b(F)`: sheets
+//! lying flat on each other have no edge–edge pairs at all (their vertex–face pairs hold
+//! them), creases and free edges crossing each other have full ones.
+//!
+//! The pair energy is `w·b(E)·b(F)·½k(g−d)²` and its force the exact gradient, including
+//! `−½k(g−d)²∇(w b b)` (the bend gradients act on the four nodes of each edge's two faces).
 
 use parry3d_f64::math::Vector;
 
@@ -110,6 +126,54 @@ pub fn edge_pair_weight(
     (w, [w_r - w_d1, w_d1, -w_d2 - w_r, w_d2])
 }
 
+/// `1 − cos 20°`: the bend `c = 1 − n₁·n₂` of full edge–edge weight (module docs).
+pub const BEND_C0: f64 = 0.060_307_379_214_091_57;
+
+/// Unit normal and twice the area of triangle `(a, b, c)`.
+#[inline]
+pub fn normal(a: Vector, b: Vector, c: Vector) -> (Vector, f64) {
+    let n = (b - a).cross(c - a);
+    let l = n.length();
+    if l > 0.0 {
+        (n / l, l)
+    } else {
+        (Vector::ZERO, 0.0)
+    }
+}
+
+/// Bend weight `ψ(c/c₀)` of an edge from the unit normals of its two faces, `flip` = the
+/// second face runs through the edge in the same direction as the first (inconsistent
+/// winding: its normal is reversed).
+#[inline]
+pub fn bend_weight(n1: Vector, n2: Vector, flip: bool) -> f64 {
+    let s = if flip { -1.0 } else { 1.0 };
+    psi((1.0 - s * n1.dot(n2)) / BEND_C0).0
+}
+
+/// Gradient of the bend weight with respect to the corners of the two faces `t1 = (a1, b1,
+/// c1)`, `t2 = (a2, b2, c2)` (in the order given).
+pub fn bend_weight_gradient(t1: [Vector; 3], t2: [Vector; 3], flip: bool) -> [[Vector; 3]; 2] {
+    let s = if flip { -1.0 } else { 1.0 };
+    let (n1, l1) = normal(t1[0], t1[1], t1[2]);
+    let (n2, l2) = normal(t2[0], t2[1], t2[2]);
+    let dot = n1.dot(n2);
+    let (_, g) = psi((1.0 - s * dot) / BEND_C0);
+    if g == 0.0 || l1 == 0.0 || l2 == 0.0 {
+        return [[Vector::ZERO; 3]; 2];
+    }
+    // ∂ψ/∂(n1·n2) = −s ψ'/c₀; ∂(n1·n2)/∂N1 = (n2 − (n1·n2) n1)/|N1|, N1 = (b−a)×(c−a):
+    // ∂(N·P)/∂b = (c−a)×P, ∂/∂c = P×(b−a), ∂/∂a = −(both).
+    let scale = -s * g / BEND_C0;
+    let corner = |t: [Vector; 3], p: Vector| {
+        let gb = (t[2] - t[0]).cross(p);
+        let gc = p.cross(t[1] - t[0]);
+        [-(gb + gc), gb, gc]
+    };
+    let p1 = (n2 - n1 * dot) * (scale / l1);
+    let p2 = (n1 - n2 * dot) * (scale / l2);
+    [corner(t1, p1), corner(t2, p2)]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -160,6 +224,62 @@ mod tests {
             ];
             let w = weight_of(&y, gap).unwrap();
             assert!((w - want).abs() < 1e-12, "{deg}°: {w} vs {want}");
+        }
+    }
+
+    #[test]
+    fn bend_weight_and_its_gradient() {
+        // Two faces on the edge (0,0,0)–(1,0,0), the second folded by angle β about it:
+        // c = 1 − cos β; 10° → ψ((1 − cos 10°)/(1 − cos 20°)), 20° and beyond → 1, flat → 0.
+        let face = |beta: f64| {
+            let (sn, cs) = beta.to_radians().sin_cos();
+            let t1 = [
+                Vector::new(0.0, 0.0, 0.0),
+                Vector::new(1.0, 0.0, 0.0),
+                Vector::new(0.3, 1.0, 0.0),
+            ];
+            let t2 = [
+                Vector::new(1.0, 0.0, 0.0),
+                Vector::new(0.0, 0.0, 0.0),
+                Vector::new(0.6, -cs, sn),
+            ];
+            (t1, t2)
+        };
+        let w = |t1: [Vector; 3], t2: [Vector; 3]| {
+            let (n1, _) = normal(t1[0], t1[1], t1[2]);
+            let (n2, _) = normal(t2[0], t2[1], t2[2]);
+            bend_weight(n1, n2, false)
+        };
+        let (a, b) = face(0.0);
+        assert_eq!(w(a, b), 0.0);
+        let (a, b) = face(25.0);
+        assert_eq!(w(a, b), 1.0);
+        let (a, b) = face(10.0);
+        let x = (1.0 - 10f64.to_radians().cos()) / BEND_C0;
+        assert!((w(a, b) - x * x * (3.0 - 2.0 * x)).abs() < 1e-12);
+        assert!((BEND_C0 - (1.0 - 20f64.to_radians().cos())).abs() < 1e-16);
+        // Gradient against central differences at 10°.
+        let g = bend_weight_gradient(a, b, false);
+        let h = 1e-7;
+        for f in 0..2 {
+            for corner in 0..3 {
+                for k in 0..3 {
+                    let (mut ap, mut bp, mut am, mut bm) = (a, b, a, b);
+                    if f == 0 {
+                        ap[corner][k] += h;
+                        am[corner][k] -= h;
+                    } else {
+                        bp[corner][k] += h;
+                        bm[corner][k] -= h;
+                    }
+                    let fd = (w(ap, bp) - w(am, bm)) / (2.0 * h);
+                    assert!(
+                        (fd - g[f][corner][k]).abs() < 1e-6,
+                        "{f} {corner} {k}: {fd} vs {}",
+                        g[f][corner][k]
+                    );
+                }
+            }
         }
     }
 

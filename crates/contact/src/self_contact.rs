@@ -41,7 +41,7 @@ use crate::distance::{
     PointTriangle, point_triangle, point_triangle_lower_bound, segment_segment,
     segment_segment_lower_bound,
 };
-use crate::edge_weight::edge_pair_weight;
+use crate::edge_weight::{bend_weight, bend_weight_gradient, edge_pair_weight, normal};
 use crate::intersect::exact_box;
 use crate::options::{ContactOptions, Stiffness};
 use crate::topology::{Masks, masks, triangle_edges, unique_edges, validate_mesh};
@@ -97,14 +97,34 @@ struct EeCand {
     b: u32,
 }
 
-/// One force-carrying pair: node `nodes[i]` receives `f[i]`.
+/// One force-carrying vertex–triangle pair: node `nodes[i]` receives `f[i]`.
 #[derive(Clone, Copy, Debug)]
 struct Active {
     nodes: [u32; 4],
     f: [P; 4],
     energy: f64,
     pen: f64,
-    edge_edge: bool,
+}
+
+/// One force-carrying edge–edge pair: the four edge nodes, and the corners of the edges'
+/// faces when a bend weight is between 0 and 1 (its gradient); `n` entries used.
+#[derive(Clone, Copy, Debug)]
+struct ActiveEe {
+    nodes: [u32; 16],
+    f: [P; 16],
+    n: u8,
+    energy: f64,
+    pen: f64,
+}
+
+impl ActiveEe {
+    #[inline]
+    fn push(&mut self, node: u32, f: Vector) {
+        let i = self.n as usize;
+        self.nodes[i] = node;
+        self.f[i] = f.to_array();
+        self.n += 1;
+    }
 }
 
 /// One BVH with its update buffers.
@@ -204,7 +224,14 @@ pub struct SelfContact {
     ee: Vec<EeCand>,
     ee_chunks: Vec<Vec<EeCand>>,
     act_chunks: Vec<Vec<Active>>,
+    ee_act_chunks: Vec<Vec<ActiveEe>>,
     cls_chunks: Vec<Vec<Cls>>,
+    /// Per-edge: its second face runs through it in the same direction as the first.
+    edge_flip: Vec<bool>,
+    /// Unit normals of the triangles and bend weights of the edges at the current step
+    /// (filled only when there are edge–edge candidates).
+    tri_normal: Vec<Vector>,
+    edge_bend: Vec<f64>,
 
     list_builds: u64,
     bvh_rebuilds: u64,
@@ -243,6 +270,25 @@ impl SelfContact {
         options.validate()?;
         let (edges, edge_tris) = unique_edges(triangles);
         let tri_edges = triangle_edges(triangles, &edges);
+        let edge_flip = edges
+            .iter()
+            .zip(&edge_tris)
+            .map(|(e, ts)| {
+                if ts[1] == u32::MAX {
+                    return false;
+                }
+                // Direction in which triangle t runs through the edge: +1 for e[0] → e[1].
+                let dir = |t: u32| {
+                    let tri = triangles[t as usize];
+                    let k = tri
+                        .iter()
+                        .position(|&n| n == e[0])
+                        .expect("edge node in face");
+                    if tri[(k + 1) % 3] == e[1] { 1 } else { -1 }
+                };
+                dir(ts[0]) == dir(ts[1])
+            })
+            .collect();
         let tri_active = vec![true; triangles.len()];
         let node_excluded = vec![false; n_nodes];
         let m = masks(
@@ -278,7 +324,11 @@ impl SelfContact {
             ee: Vec::new(),
             ee_chunks: Vec::new(),
             act_chunks: Vec::new(),
+            ee_act_chunks: Vec::new(),
             cls_chunks: Vec::new(),
+            edge_flip,
+            tri_normal: Vec::new(),
+            edge_bend: Vec::new(),
             list_builds: 0,
             bvh_rebuilds: 0,
         };
@@ -651,13 +701,13 @@ impl SelfContact {
         let gap = self.gap;
         let nvt = self.vt_nchunks;
         let nee = self.ee.len().div_ceil(CHUNK);
-        if self.act_chunks.len() < nvt + nee {
-            self.act_chunks.resize_with(nvt + nee, Vec::new);
+        if self.act_chunks.len() < nvt {
+            self.act_chunks.resize_with(nvt, Vec::new);
         }
         if self.cls_chunks.len() < nvt {
             self.cls_chunks.resize_with(nvt, Vec::new);
         }
-        let (act_vt, act_ee) = self.act_chunks[..nvt + nee].split_at_mut(nvt);
+        let act_vt = &mut self.act_chunks[..nvt];
         let tris = &self.triangles;
         let edges = &self.edges;
         let tri_edges = &self.tri_edges;
@@ -666,6 +716,7 @@ impl SelfContact {
 
         // Vertex–triangle, in chunks that start at a vertex's first candidate, so each
         // vertex's candidates are classified together (feature ownership, module docs).
+        let tt0 = Instant::now();
         self.vt_chunks[..nvt]
             .par_iter_mut()
             .zip(act_vt.par_iter_mut())
@@ -694,12 +745,43 @@ impl SelfContact {
                 }
             });
 
+        let tt1 = Instant::now();
+        // Edge–edge: bend weights of every edge at the current positions (only when there
+        // are edge–edge candidates), then the pairs.
+        if !self.ee.is_empty() {
+            let tn = &mut self.tri_normal;
+            fill_parallel(tn, tris.len(), |t| {
+                let [a, b, c] = tris[t].map(x);
+                normal(a, b, c).0
+            });
+            let tn = &self.tri_normal;
+            let edge_tris = &self.edge_tris;
+            let edge_flip = &self.edge_flip;
+            fill_parallel(&mut self.edge_bend, edges.len(), |e| {
+                let [t1, t2] = edge_tris[e];
+                if t2 == u32::MAX {
+                    1.0
+                } else {
+                    bend_weight(tn[t1 as usize], tn[t2 as usize], edge_flip[e])
+                }
+            });
+        }
+        if self.ee_act_chunks.len() < nee {
+            self.ee_act_chunks.resize_with(nee, Vec::new);
+        }
+        let bend = &self.edge_bend;
+        let edge_tris = &self.edge_tris;
+        let edge_flip = &self.edge_flip;
         self.ee
             .par_chunks(CHUNK)
-            .zip(act_ee.par_iter_mut())
+            .zip(self.ee_act_chunks[..nee].par_iter_mut())
             .for_each(|(cands, out)| {
                 out.clear();
                 for c in cands {
+                    let (be, bf) = (bend[c.a as usize], bend[c.b as usize]);
+                    if be == 0.0 || bf == 0.0 {
+                        continue;
+                    }
                     let (e, f) = (edges[c.a as usize], edges[c.b as usize]);
                     let (p0, p1, q0, q1) = (x(e[0]), x(e[1]), x(f[0]), x(f[1]));
                     if segment_segment_lower_bound(p0, p1, q0, q1) >= gap {
@@ -716,10 +798,11 @@ impl SelfContact {
                     if d >= gap || d <= 0.0 {
                         continue;
                     }
-                    let (wt, dw) = edge_pair_weight(p0, p1, q0, q1, ss.s, ss.t, gap);
-                    if wt <= 0.0 {
+                    let (w0, dw) = edge_pair_weight(p0, p1, q0, q1, ss.s, ss.t, gap);
+                    if w0 <= 0.0 {
                         continue;
                     }
+                    let wt = w0 * be * bf;
                     let u = sep / d;
                     let k = node_k[e[0] as usize]
                         .min(node_k[e[1] as usize])
@@ -729,22 +812,39 @@ impl SelfContact {
                     let phi = 0.5 * k * pen * pen;
                     let fk = u * (wt * k * pen);
                     let bw = [1.0 - ss.s, ss.s, -(1.0 - ss.t), -ss.t];
-                    let mut fs = [[0.0; 3]; 4];
-                    for i in 0..4 {
-                        fs[i] = (fk * bw[i] - dw[i] * phi).to_array();
-                    }
-                    out.push(Active {
-                        nodes: [e[0], e[1], f[0], f[1]],
-                        f: fs,
+                    let mut a = ActiveEe {
+                        nodes: [0; 16],
+                        f: [[0.0; 3]; 16],
+                        n: 0,
                         energy: wt * phi,
                         pen,
-                        edge_edge: true,
-                    });
+                    };
+                    for (i, node) in [e[0], e[1], f[0], f[1]].into_iter().enumerate() {
+                        a.push(node, fk * bw[i] - dw[i] * (phi * be * bf));
+                    }
+                    // −φ w₀ b(F) ∇b(E) and −φ w₀ b(E) ∇b(F) on the edges' faces.
+                    for (edge, b_self, b_other) in [(c.a, be, bf), (c.b, bf, be)] {
+                        let [t1, t2] = edge_tris[edge as usize];
+                        if b_self >= 1.0 || t2 == u32::MAX {
+                            continue;
+                        }
+                        let (n1, n2) = (tris[t1 as usize], tris[t2 as usize]);
+                        let g =
+                            bend_weight_gradient(n1.map(x), n2.map(x), edge_flip[edge as usize]);
+                        let scale = phi * w0 * b_other;
+                        for (tri, gt) in [(n1, g[0]), (n2, g[1])] {
+                            for i in 0..3 {
+                                a.push(tri[i], gt[i] * -scale);
+                            }
+                        }
+                    }
+                    out.push(a);
                 }
             });
 
+        let tt2 = Instant::now();
         // 4. Sequential accumulation in list order: deterministic.
-        for chunk in &self.act_chunks[..nvt + nee] {
+        for chunk in &self.act_chunks[..nvt] {
             for a in chunk {
                 for i in 0..4 {
                     let fo = &mut forces_out[a.nodes[i] as usize];
@@ -754,12 +854,32 @@ impl SelfContact {
                 }
                 stats.energy += a.energy;
                 stats.max_penetration = stats.max_penetration.max(a.pen);
-                if a.edge_edge {
-                    stats.edge_edge_pairs += 1;
-                } else {
-                    stats.vertex_triangle_pairs += 1;
-                }
             }
+            stats.vertex_triangle_pairs += chunk.len();
+        }
+        for chunk in &self.ee_act_chunks[..nee] {
+            for a in chunk {
+                for i in 0..a.n as usize {
+                    let fo = &mut forces_out[a.nodes[i] as usize];
+                    fo[0] += a.f[i][0];
+                    fo[1] += a.f[i][1];
+                    fo[2] += a.f[i][2];
+                }
+                stats.energy += a.energy;
+                stats.max_penetration = stats.max_penetration.max(a.pen);
+            }
+            stats.edge_edge_pairs += chunk.len();
+        }
+        if std::env::var_os("CONTACT_PROFILE").is_some() {
+            let nv: usize = self.vt_chunks[..nvt].iter().map(Vec::len).sum();
+            eprintln!(
+                "vt {} cands {:.2} ms, ee {} cands {:.2} ms, acc {:.2} ms",
+                nv,
+                (tt1 - tt0).as_secs_f64() * 1e3,
+                self.ee.len(),
+                (tt2 - tt1).as_secs_f64() * 1e3,
+                tt2.elapsed().as_secs_f64() * 1e3
+            );
         }
     }
 
@@ -942,7 +1062,6 @@ fn vertex_group(
             f: w.map(|wi| (f * wi).to_array()),
             energy: 0.5 * k * pen * pen,
             pen,
-            edge_edge: false,
         });
     }
 }

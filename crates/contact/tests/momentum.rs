@@ -71,7 +71,36 @@ fn forces_conserve_linear_and_angular_momentum() {
 fn forces_are_minus_the_energy_gradient() {
     let gap = 0.01;
     let (pos, tris) = two_sheets(7, gap);
+    check_gradient(&pos, &tris, gap, 40);
+}
+
+/// Crumpled sheets (jitter ±gap on 0.05 cells: bends of 10–30°, edge–edge pairs with partial
+/// bend weights): the force still is the exact gradient, bend-weight terms included.
+#[test]
+fn forces_are_minus_the_energy_gradient_on_crumpled_sheets() {
+    let gap = 0.01;
+    let mut rng = Rng(5);
+    let mut mesh = grid(8, 8, 0.05, |u, v| [u, v, 0.0]);
+    merge(
+        &mut mesh,
+        grid(8, 8, 0.05, |u, v| [u + 0.013, v + 0.029, 0.5 * gap]),
+    );
+    for p in mesh.0.iter_mut() {
+        for x in p.iter_mut() {
+            *x += rng.uniform(-1.0, 1.0) * gap;
+        }
+    }
+    let (pos, tris) = mesh;
     let mut c = SelfContact::new(pos.len(), &tris, gap, constant(1e4)).unwrap();
+    let mut f = vec![[0.0; 3]; pos.len()];
+    let s = c.compute(&pos, &mut f).unwrap();
+    assert!(s.edge_edge_pairs > 5, "{s:?}");
+    check_gradient(&pos, &tris, gap, 200);
+}
+
+fn check_gradient(pos: &[P], tris: &[[u32; 3]], gap: f64, samples: usize) {
+    let pos = pos.to_vec();
+    let mut c = SelfContact::new(pos.len(), tris, gap, constant(1e4)).unwrap();
     let mut f = vec![[0.0; 3]; pos.len()];
     c.compute(&pos, &mut f).unwrap();
     let mut scratch = vec![[0.0; 3]; pos.len()];
@@ -79,7 +108,7 @@ fn forces_are_minus_the_energy_gradient() {
     let eps = 1e-8;
     let mut rng = Rng(3);
     let mut checked = 0;
-    for _ in 0..40 {
+    for _ in 0..samples {
         let i = rng.below(pos.len());
         let k = rng.below(3);
         if f[i][k].abs() < 1e-3 {
