@@ -23,10 +23,12 @@
 //! edge slip between vertices, and only where the other edge is a ridge too are its own ends
 //! not enough (a flat or valley patch around an edge holds it by its vertices likewise).
 //! Each edge therefore carries a bend weight `b(e) = ψ(c/c₀)`, `c = 1 − n₁·n₂` the bend of its
-//! two faces (`n` oriented consistently through the edge), `c₀ = 1 − cos 20°` (a 20° bend has
-//! full weight; a 20° ridge rises (L/2)·sin 10° ≈ 0.09 L over the chord of an edge of length L
-//! spanning it, beyond which the edge's own vertex pairs can no longer be relied on for a gap
-//! of ≈ L/5), and `b = 1` on a free edge (one face). The pair weight is `w·b(E)·b(F)`: sheets
+//! two faces (`n` oriented consistently through the edge), ramping from 0 at a 5° bend
+//! (`c = 1 − cos 5°`) to 1 at 20° (`c₀ = 1 − cos 20°`): a ridge of bend β rises
+//! (L/2)·sin(β/2) over the chord of an edge of length L spanning it, 0.02 L at 5° (a tenth of
+//! a gap of L/5: the edge's own vertex pairs still hold it well within the gap; below 5° the
+//! jitter of a flat film would otherwise switch pairs on everywhere), 0.09 L at 20° (half such
+//! a gap: from there on the edge–edge pair is fully needed); `b = 1` on a free edge (one face). The pair weight is `w·b(E)·b(F)`: sheets
 //! lying flat on each other have no edge–edge pairs at all (their vertex–face pairs hold
 //! them), creases and free edges crossing each other have full ones.
 //!
@@ -128,6 +130,14 @@ pub fn edge_pair_weight(
 
 /// `1 − cos 20°`: the bend `c = 1 − n₁·n₂` of full edge–edge weight (module docs).
 pub const BEND_C0: f64 = 0.060_307_379_214_091_57;
+/// `1 − cos 5°`: bends below it have no edge–edge pairs (module docs).
+pub const BEND_C_MIN: f64 = 0.003_805_301_908_254_455;
+
+#[inline]
+fn bend_psi(c: f64) -> (f64, f64) {
+    let (w, g) = psi((c - BEND_C_MIN) / (BEND_C0 - BEND_C_MIN));
+    (w, g / (BEND_C0 - BEND_C_MIN))
+}
 
 /// Unit normal and twice the area of triangle `(a, b, c)`.
 #[inline]
@@ -147,7 +157,7 @@ pub fn normal(a: Vector, b: Vector, c: Vector) -> (Vector, f64) {
 #[inline]
 pub fn bend_weight(n1: Vector, n2: Vector, flip: bool) -> f64 {
     let s = if flip { -1.0 } else { 1.0 };
-    psi((1.0 - s * n1.dot(n2)) / BEND_C0).0
+    bend_psi(1.0 - s * n1.dot(n2)).0
 }
 
 /// Gradient of the bend weight with respect to the corners of the two faces `t1 = (a1, b1,
@@ -157,13 +167,13 @@ pub fn bend_weight_gradient(t1: [Vector; 3], t2: [Vector; 3], flip: bool) -> [[V
     let (n1, l1) = normal(t1[0], t1[1], t1[2]);
     let (n2, l2) = normal(t2[0], t2[1], t2[2]);
     let dot = n1.dot(n2);
-    let (_, g) = psi((1.0 - s * dot) / BEND_C0);
+    let (_, g) = bend_psi(1.0 - s * dot);
     if g == 0.0 || l1 == 0.0 || l2 == 0.0 {
         return [[Vector::ZERO; 3]; 2];
     }
-    // ∂ψ/∂(n1·n2) = −s ψ'/c₀; ∂(n1·n2)/∂N1 = (n2 − (n1·n2) n1)/|N1|, N1 = (b−a)×(c−a):
+    // ∂b/∂(n1·n2) = −s ∂b/∂c; ∂(n1·n2)/∂N1 = (n2 − (n1·n2) n1)/|N1|, N1 = (b−a)×(c−a):
     // ∂(N·P)/∂b = (c−a)×P, ∂/∂c = P×(b−a), ∂/∂a = −(both).
-    let scale = -s * g / BEND_C0;
+    let scale = -s * g;
     let corner = |t: [Vector; 3], p: Vector| {
         let gb = (t[2] - t[0]).cross(p);
         let gc = p.cross(t[1] - t[0]);
@@ -230,7 +240,8 @@ mod tests {
     #[test]
     fn bend_weight_and_its_gradient() {
         // Two faces on the edge (0,0,0)–(1,0,0), the second folded by angle β about it:
-        // c = 1 − cos β; 10° → ψ((1 − cos 10°)/(1 − cos 20°)), 20° and beyond → 1, flat → 0.
+        // c = 1 − cos β; 10° → ψ((c − (1 − cos 5°))/((1 − cos 20°) − (1 − cos 5°))),
+        // 20° and beyond → 1, 4° and flat → 0.
         let face = |beta: f64| {
             let (sn, cs) = beta.to_radians().sin_cos();
             let t1 = [
@@ -254,10 +265,14 @@ mod tests {
         assert_eq!(w(a, b), 0.0);
         let (a, b) = face(25.0);
         assert_eq!(w(a, b), 1.0);
+        let (a, b) = face(4.0);
+        assert_eq!(w(a, b), 0.0);
         let (a, b) = face(10.0);
-        let x = (1.0 - 10f64.to_radians().cos()) / BEND_C0;
+        let x = (5f64.to_radians().cos() - 10f64.to_radians().cos())
+            / (5f64.to_radians().cos() - 20f64.to_radians().cos());
         assert!((w(a, b) - x * x * (3.0 - 2.0 * x)).abs() < 1e-12);
         assert!((BEND_C0 - (1.0 - 20f64.to_radians().cos())).abs() < 1e-16);
+        assert!((BEND_C_MIN - (1.0 - 5f64.to_radians().cos())).abs() < 1e-16);
         // Gradient against central differences at 10°.
         let g = bend_weight_gradient(a, b, false);
         let h = 1e-7;

@@ -3,7 +3,7 @@
 
 mod common;
 use cleft_contact::distance::{point_triangle, segment_segment};
-use cleft_contact::edge_weight::edge_pair_weight;
+use cleft_contact::edge_weight::{bend_weight, edge_pair_weight, normal};
 use cleft_contact::{ContactOptions, SelfContact, Stiffness};
 use common::{P, Rng, grid, merge};
 use parry3d_f64::math::Vector;
@@ -64,7 +64,7 @@ fn brute(pos: &[P], tris: &[[u32; 3]], r: f64) -> (Vec<(u32, u32)>, Vec<([u32; 2
 /// edge–edge pairs). A vertex owns one pair per triangle whose face region holds it within
 /// the gap; one per edge (node) within the gap that is the closest feature of every triangle
 /// containing it (triangles through the vertex itself excluded). Edge–edge: interior closest points on both
-/// edges, within the gap, non-zero weight.
+/// edges, within the gap, non-zero weight (end/parallel fade times both bend weights).
 fn brute_active(pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
     #[derive(PartialEq)]
     enum F {
@@ -119,6 +119,30 @@ fn brute_active(pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
             }
         }
     }
+    // Bend weight of an edge from its faces (brute search), 1 on a free edge.
+    let bend = |e: [u32; 2]| {
+        let faces: Vec<&[u32; 3]> = tris
+            .iter()
+            .filter(|t| t.contains(&e[0]) && t.contains(&e[1]))
+            .collect();
+        if faces.len() < 2 {
+            return 1.0;
+        }
+        let n = |t: &[u32; 3]| {
+            normal(
+                v(pos[t[0] as usize]),
+                v(pos[t[1] as usize]),
+                v(pos[t[2] as usize]),
+            )
+            .0
+        };
+        let runs_forward = |t: &[u32; 3]| (0..3).any(|k| t[k] == e[0] && t[(k + 1) % 3] == e[1]);
+        bend_weight(
+            n(faces[0]),
+            n(faces[1]),
+            runs_forward(faces[0]) == runs_forward(faces[1]),
+        )
+    };
     let (_, ee_near) = brute(pos, tris, gap);
     let ee = ee_near
         .iter()
@@ -129,7 +153,8 @@ fn brute_active(pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
                 && s.s < 1.0
                 && s.t > 0.0
                 && s.t < 1.0
-                && edge_pair_weight(x[0], x[1], x[2], x[3], s.s, s.t, gap).0 > 0.0
+                && edge_pair_weight(x[0], x[1], x[2], x[3], s.s, s.t, gap).0 * bend(*e) * bend(*f)
+                    > 0.0
         })
         .count();
     (vt, ee)
