@@ -31,13 +31,14 @@ struct InflateOut {
     tendon_forces: Vec<Vec<f64>>,
 }
 
-fn symmetry(py: Python<'_>, s: &str) -> PyResult<Symmetry> {
+/// `"sector"` | `"hull"` for the argument `field`.
+pub(crate) fn symmetry(py: Python<'_>, field: &str, s: &str) -> PyResult<Symmetry> {
     match s {
         "sector" => Ok(Symmetry::HalfLobeSector),
         "hull" => Ok(Symmetry::FullHull),
         _ => Err(errors::input(
             py,
-            Some("symmetry"),
+            Some(field),
             None,
             format!(
                 "'{s}' is not a symmetry; use 'sector' (half a lobe between mirror planes, \
@@ -47,15 +48,42 @@ fn symmetry(py: Python<'_>, s: &str) -> PyResult<Symmetry> {
     }
 }
 
+/// Which field of the design's `[test_load]` an argument overrides.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum LoadField {
+    /// `dp_bottom_pa`.
+    DpBottom,
+    /// `gradient_pa_per_m`.
+    Gradient,
+    /// `gravity_m_s2`.
+    Gravity,
+}
+
 /// Check an override of the design's test load against the design loader's own range for that
-/// field (geometry `Design::from_file`): `lo < v < hi`.
-fn load_override(
+/// field (geometry `Design::from_file`: `lo < v < hi`, finite).
+pub(crate) fn load_override(
     py: Python<'_>,
     field: &str,
+    kind: LoadField,
     v: Option<f64>,
-    (lo, hi): (f64, f64),
-    what: &str,
 ) -> PyResult<Option<f64>> {
+    let (lo, hi, what) = match kind {
+        LoadField::DpBottom => (
+            -1e6,
+            1e6,
+            "give the differential pressure at the bottom fitting in Pa, e.g. 10",
+        ),
+        LoadField::Gradient => (
+            -1e-300,
+            1e6,
+            "give the specific buoyancy b >= 0 in Pa/m, e.g. 0.162 (0 for uniform pressure)",
+        ),
+        LoadField::Gravity => (
+            -1e-300,
+            1e3,
+            "give gravity >= 0 in m/s^2, e.g. 9.81 (0 switches it off)",
+        ),
+    };
     match v {
         Some(x) if !(x.is_finite() && x > lo && x < hi) => {
             Err(errors::input(py, Some(field), None, format!("{x}: {what}")))
@@ -166,34 +194,15 @@ fn inflate<'py>(
     let res: Resolution = resolution
         .parse()
         .map_err(|e| errors::mesh(py, "resolution", e))?;
-    let sym = self::symmetry(py, symmetry)?;
+    let sym = self::symmetry(py, "symmetry", symmetry)?;
     let mut cfg = InflateConfig::for_design(&d, res, sym);
-    // the design loader's ranges for the same fields of [test_load]
-    if let Some(v) = load_override(
-        py,
-        "dp_bottom",
-        dp_bottom,
-        (-1e6, 1e6),
-        "give the differential pressure at the bottom fitting in Pa, e.g. 10",
-    )? {
+    if let Some(v) = load_override(py, "dp_bottom", LoadField::DpBottom, dp_bottom)? {
         cfg.dp_bottom = v;
     }
-    if let Some(v) = load_override(
-        py,
-        "gradient",
-        gradient,
-        (-1e-300, 1e6),
-        "give the specific buoyancy b >= 0 in Pa/m, e.g. 0.162 (0 for uniform pressure)",
-    )? {
+    if let Some(v) = load_override(py, "gradient", LoadField::Gradient, gradient)? {
         cfg.gradient = v;
     }
-    if let Some(v) = load_override(
-        py,
-        "gravity",
-        gravity,
-        (-1e-300, 1e3),
-        "give gravity >= 0 in m/s^2, e.g. 9.81 (0 switches it off)",
-    )? {
+    if let Some(v) = load_override(py, "gravity", LoadField::Gravity, gravity)? {
         cfg.gravity = v;
     }
     cfg.hold_steps = usize::try_from(hold).map_err(|_| {

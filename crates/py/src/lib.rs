@@ -3,6 +3,7 @@
 
 use pyo3::prelude::*;
 
+mod cleft_test;
 mod convert;
 mod errors;
 mod inflate;

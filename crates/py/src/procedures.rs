@@ -1,4 +1,5 @@
-//! The procedures of `cleft._cleft`, one file each: [`crate::shear`], [`crate::inflate`].
+//! The procedures of `cleft._cleft`, one file each: [`crate::shear`], [`crate::inflate`],
+//! [`crate::cleft_test`].
 
 use pyo3::prelude::*;
 
@@ -6,5 +7,6 @@ use pyo3::prelude::*;
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     crate::shear::register(m)?;
     crate::inflate::register(m)?;
+    crate::cleft_test::register(m)?;
     Ok(())
 }

@@ -277,3 +277,77 @@ def test_inflate_bad_design_file(tmp_path):
     with pytest.raises(cleft.InputError) as ei:
         cleft.inflate(42)  # type: ignore[arg-type]
     assert ei.value.field == "design"
+
+
+# --- constraint-shift clefting test ----------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def test48_cleft(tmp_path_factory):
+    """One clefting test of the 48-lobe test balloon on a coarse mesh (a few seconds)."""
+    out = tmp_path_factory.mktemp("cleft-test")
+    seen: list = []
+    r = cleft.cleft_test(DESIGNS / "test-48.toml", resolution="12x2", out=out, progress=seen.append)
+    return r, seen, out
+
+
+def test_cleft_test_volumes_and_cf6_from_the_arrays(test48_cleft):
+    r, _, _ = test48_cleft
+    s = r.summary
+    assert s["converged"] is True and s["n_triangles"] == r.triangles.shape[0]
+    # V_sym and V_cleft recomputed here from the node arrays (divergence theorem)
+    v_sym = _closed_volume(r.symmetric_positions, r.triangles)
+    v_cleft = _closed_volume(r.positions, r.triangles)
+    assert v_sym == pytest.approx(s["V_sym_m3"], rel=1e-3)
+    assert v_cleft == pytest.approx(s["V_cleft_m3"], rel=1e-3)
+    # CF6 is the percentage volume change (PHYSICS.md §10) and the verdict its threshold 0.8
+    assert s["CF6"] == pytest.approx((s["V_cleft_m3"] / s["V_sym_m3"] - 1) * 100, rel=1e-9, abs=1e-12)
+    assert s["clefted"] == (s["CF6"] > 0.8)
+    # the displacement fields are the end state minus the symmetric one, in cylindrical terms
+    r_sym = r.symmetric_cylindrical[:, 0]
+    assert np.allclose(r_sym, np.hypot(r.symmetric_positions[:, 0], r.symmetric_positions[:, 1]), rtol=0, atol=1e-3 * r_sym.max())
+    assert r.dz.shape == r.dr.shape == r.dtheta.shape == (r.positions.shape[0],)
+    assert np.all(np.abs(r.dtheta) <= np.pi)
+    assert len(r.tendon_forces) == len(r.symmetric_tendon_forces) == 48
+    assert r.energy_history.shape[1] == 3 and np.all(np.diff(r.energy_history[:, 0]) >= 0)
+    assert r.to_dict()["design"] == "test-48"
+
+
+def test_cleft_test_progress_and_files(test48_cleft):
+    r, seen, out = test48_cleft
+    assert len(seen) == r.progress_calls > 0
+    names = [d["step"] for d in seen if d["event"] == "step_start"]
+    # the summary prefixes the inflation's steps with "symmetric: "
+    assert [n.removeprefix("symmetric: ") for n in names] == [
+        st["name"].removeprefix("symmetric: ") for st in r.summary["steps"]
+    ]
+    assert (out / "summary.json").is_file()
+    import json
+
+    assert json.loads((out / "summary.json").read_text()) == r.summary
+    run = cleft.read_run(out / "cleft-test.mcap")
+    assert run.complete and float(run.summary["CF6"]) == r.summary["CF6"]
+    assert any(p.suffix == ".png" for p in r.files)
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"method": "implicit"}, "method"),
+        ({"start": "quarter"}, "start"),
+        ({"raise_to": float("inf")}, "raise_to"),
+        ({"resolution": "3x3"}, "resolution"),
+    ],
+)
+def test_cleft_test_bad_input(kwargs, field):
+    with pytest.raises(cleft.InputError) as ei:
+        cleft.cleft_test(DESIGNS / "test-48.toml", **kwargs)
+    assert ei.value.field == field
+
+
+def test_cleft_test_design_dict_error():
+    d = _test48_dict()
+    d["tendon"]["ea_n"] = -3.0
+    with pytest.raises(cleft.InputError) as ei:
+        cleft.cleft_test(d)
+    assert ei.value.field == "tendon.ea_n" and ei.value.path == "<design dict>"

@@ -7,10 +7,10 @@ from ._cleft import __version__
 from . import analysis, plot
 from .errors import CleftError, DivergedError, InputError, InterruptedRun
 from .runs import Run, read_run
-from .simulate import InflateResult, ShearResult, inflate, shear
+from .simulate import CleftTestResult, InflateResult, ShearResult, cleft_test, inflate, shear
 from .sweep import sweep
 
 __all__ = ["__version__"]
 __all__ += ["analysis", "plot", "sweep", "read_run", "Run"]
 __all__ += ["CleftError", "InputError", "DivergedError", "InterruptedRun"]
-__all__ += ["shear", "ShearResult", "inflate", "InflateResult"]
+__all__ += ["shear", "ShearResult", "inflate", "InflateResult", "cleft_test", "CleftTestResult"]

@@ -40,5 +40,23 @@ def inflate(
     out: Optional[str],
     progress: _Progress,
 ) -> Dict[str, Any]:
-    """The symmetric inflation; returns the fields of :class:`cleft.InflateResult`."""
+    """The symmetric inflation; returns the fields of :class:`cleft.InflateResult` plus
+    ``converged``."""
+    ...
+
+def cleft_test(
+    design: Union[str, Mapping[str, Any]],
+    resolution: str,
+    method: str,
+    dp_bottom: Optional[float],
+    gradient: Optional[float],
+    gravity: Optional[float],
+    start: str,
+    pattern: Optional[str],
+    raise_to: Optional[float],
+    out: Optional[str],
+    progress: _Progress,
+) -> Dict[str, Any]:
+    """The clefting test; returns the fields of :class:`cleft.CleftTestResult` plus
+    ``converged``."""
     ...

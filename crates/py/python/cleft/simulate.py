@@ -1,5 +1,6 @@
-"""The simulation procedures: :func:`shear` (the membrane benchmark) and :func:`inflate` (the
-symmetric inflation of a balloon design). Each runs the Rust solver with the GIL released and returns a result object:
+"""The simulation procedures: :func:`shear` (the membrane benchmark), :func:`inflate` (the
+symmetric inflation of a balloon design) and :func:`cleft_test` (the constraint-shift clefting
+test). Each runs the Rust solver with the GIL released and returns a result object:
 ``summary`` (a dict with the same keys as the CLI's ``--json``) and numpy arrays handed over by
 the native layer without copies.
 
@@ -30,7 +31,7 @@ import numpy as np
 from . import _cleft
 from .errors import DivergedError
 
-__all__ = ["ShearResult", "shear", "InflateResult", "inflate"]
+__all__ = ["ShearResult", "shear", "InflateResult", "inflate", "CleftTestResult", "cleft_test"]
 
 Progress = Callable[[Dict[str, Any]], Any]
 DesignLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
@@ -237,12 +238,129 @@ def inflate(
     converged = raw.pop("converged")
     result = InflateResult(out=None if out is None else Path(out), files=files, **raw)
     if not converged:
-        bad = [s for s in result.summary["steps"] if not s["converged"]]
-        step = bad[0] if bad else {"name": "?", "residual": None}
-        err = DivergedError(
-            f"the inflation did not converge: step {step['name']!r} stopped at relative "
-            f"residual {step['residual']}; the state reached is in .result"
-        )
-        err.result = result  # type: ignore[attr-defined]
-        raise err
+        _raise_not_converged("inflation", result)
     return result
+
+
+@dataclass(frozen=True, repr=False)
+class CleftTestResult:
+    """A constraint-shift clefting test (PROCEDURES.md §3).
+
+    ``summary``: the keys of ``cleft cleft-test --json`` — ``design``, ``n_triangles``,
+    ``method``, ``V_sym_m3``, ``V_cleft_m3``, ``CF6`` (= (V_cleft/V_sym − 1)·100), ``clefted``
+    (CF6 > 0.8), ``lobes_ingested``, the strain energies and ``delta_strain_energy_J``,
+    ``mean_pressure_pa``, ``delta_gas_potential_J``, ``delta_total_J``,
+    ``delta_total_potential_J``, ``bottom_fitting_shift_m``, the tendon forces
+    (``tendon_force_away_n``, ``…_max_n``, ``…_min_n``), ``height_m``, ``max_radius_m``,
+    ``intersections``, ``contact``, ``converged``, ``iterations``, ``wall_s``, the follow-up
+    (``raised_…``, with ``raise_to``) and ``steps``.
+
+    Arrays of the full hull (n nodes, m triangles): ``symmetric_positions`` and ``positions``
+    (the end state) (n, 3) m; ``symmetric_cylindrical`` (n, 3) ``(r, θ, z)`` of every node in the
+    symmetric state; ``dz``, ``dr`` (m) and ``dtheta`` (rad) (n,) at the end relative to the
+    symmetric state, each about its own fitting axis; ``triangles`` (m, 3), ``bars`` (b, 2);
+    the film stresses at the end (``stress_pk2``, ``principal_pk2``, ``stress_cauchy_local``,
+    ``state``, ``angle``, as in :class:`InflateResult`); ``stress_true`` and
+    ``symmetric_stress_true`` (m, 2) true ``(σ_meridional, σ_hoop)`` Pa; ``tendon_forces`` and
+    ``symmetric_tendon_forces``: per seam, bottom to top, N; ``cleft_seam``, ``away_seam``: the
+    seam nearest the cleft and the one opposite; ``energy_history`` (k, 3): iteration, strain
+    energy (J), kinetic energy (J) at every frame of the test.
+    """
+
+    summary: Dict[str, Any]
+    symmetric_positions: np.ndarray
+    positions: np.ndarray
+    symmetric_cylindrical: np.ndarray
+    dz: np.ndarray
+    dr: np.ndarray
+    dtheta: np.ndarray
+    triangles: np.ndarray
+    bars: np.ndarray
+    stress_pk2: np.ndarray
+    principal_pk2: np.ndarray
+    stress_cauchy_local: np.ndarray
+    state: np.ndarray
+    angle: np.ndarray
+    stress_true: np.ndarray
+    symmetric_stress_true: np.ndarray
+    tendon_forces: List[np.ndarray]
+    symmetric_tendon_forces: List[np.ndarray]
+    cleft_seam: int
+    away_seam: int
+    energy_history: np.ndarray
+    out: Optional[Path] = None
+    files: List[Path] = field(default_factory=list)
+    progress_calls: int = 0
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The summary (a copy), e.g. one row of a sweep's table."""
+        return dict(self.summary)
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return (
+            f"CleftTestResult({s.get('design')!r}, CF6={s.get('CF6'):.4g}, "
+            f"clefted={s.get('clefted')}, converged={s.get('converged')})"
+        )
+
+
+def cleft_test(
+    design: DesignLike,
+    resolution: str = "coarse",
+    dp_bottom: Optional[float] = None,
+    gradient: Optional[float] = None,
+    gravity: Optional[float] = None,
+    *,
+    method: str = "quasi-static",
+    start: str = "sector",
+    pattern: Optional[str] = None,
+    raise_to: Optional[float] = None,
+    out: Optional[Union[str, Path]] = None,
+    progress: Optional[Progress] = None,
+) -> CleftTestResult:
+    """Run the constraint-shift clefting test (PROCEDURES.md §3), like ``cleft cleft-test``:
+    will this design stay clefted (CF6 > 0.8) or deploy? ``summary`` equals the CLI's ``--json``.
+
+    ``design``: a design TOML path or a dict of its fields. ``resolution``, ``dp_bottom``,
+    ``gradient``, ``gravity``, ``pattern``: as for :func:`inflate`. ``method``: the solution
+    method of the clefting steps, ``"quasi-static"`` or ``"explicit"``. ``start``: where the
+    symmetric state is solved, ``"sector"`` (replicated) or ``"hull"``. ``raise_to``: after the
+    test, raise ``Δp_D`` to this value (Pa) and relax again. ``out``: a folder that receives
+    ``cleft-test.mcap``, ``cleft-test_*.vtu`` + ``cleft-test.pvd``, the PNG figures and
+    ``summary.json``. ``progress``: a callback, see the module docs.
+
+    A step that misses its tolerance raises :class:`cleft.DivergedError` (the CLI exits 1); its
+    ``result`` attribute holds the :class:`CleftTestResult` reached so far.
+    """
+    if isinstance(design, os.PathLike):
+        design = os.fspath(design)
+    raw = _cleft.cleft_test(
+        design,
+        resolution,
+        method,
+        dp_bottom,
+        gradient,
+        gravity,
+        start,
+        pattern,
+        raise_to,
+        None if out is None else str(out),
+        progress,
+    )
+    files = [Path(p) for p in raw.pop("files")]
+    converged = raw.pop("converged")
+    result = CleftTestResult(out=None if out is None else Path(out), files=files, **raw)
+    if not converged:
+        _raise_not_converged("clefting test", result)
+    return result
+
+
+def _raise_not_converged(what: str, result: Any) -> None:
+    bad = [s for s in result.summary["steps"] if not s["converged"]]
+    step = bad[0] if bad else {"name": "?", "residual": None}
+    err = DivergedError(
+        f"the {what} did not converge: step {step['name']!r} stopped at relative residual "
+        f"{step['residual']}; the state reached is in .result"
+    )
+    err.result = result  # type: ignore[attr-defined]
+    raise err
