@@ -133,6 +133,25 @@ pub const BEND_C0: f64 = 0.060_307_379_214_091_57;
 /// `1 − cos 5°`: bends below it have no edge–edge pairs (module docs).
 pub const BEND_C_MIN: f64 = 0.003_805_301_908_254_455;
 
+/// `1 − cos 2.5°`: edges bent less than this (half the angle where bend weights start) at a
+/// list build take no part in the edge–edge broad phase until one of them is bent past 5°,
+/// which triggers a new list.
+pub const BEND_C_ELIGIBLE: f64 = 0.000_951_778_418_142_201_8;
+
+/// Bend `c = 1 − n₁·n₂` of an edge from the unit normals of its two faces (`flip`: see
+/// [`bend_weight`]).
+#[inline]
+pub fn bend(n1: Vector, n2: Vector, flip: bool) -> f64 {
+    let s = if flip { -1.0 } else { 1.0 };
+    1.0 - s * n1.dot(n2)
+}
+
+/// Bend weight from the bend `c` (see the module docs).
+#[inline]
+pub fn bend_weight_of(c: f64) -> f64 {
+    bend_psi(c).0
+}
+
 #[inline]
 fn bend_psi(c: f64) -> (f64, f64) {
     let (w, g) = psi((c - BEND_C_MIN) / (BEND_C0 - BEND_C_MIN));

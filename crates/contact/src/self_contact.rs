@@ -41,7 +41,9 @@ use crate::distance::{
     PointTriangle, point_triangle, point_triangle_lower_bound, segment_segment,
     segment_segment_lower_bound,
 };
-use crate::edge_weight::{bend_weight, bend_weight_gradient, edge_pair_weight, normal};
+use crate::edge_weight::{
+    BEND_C_ELIGIBLE, bend, bend_weight_gradient, bend_weight_of, edge_pair_weight, normal,
+};
 use crate::intersect::exact_box;
 use crate::options::{ContactOptions, Stiffness};
 use crate::topology::{Masks, masks, triangle_edges, unique_edges, validate_mesh};
@@ -231,7 +233,12 @@ pub struct SelfContact {
     /// Unit normals of the triangles and bend weights of the edges at the current step
     /// (filled only when there are edge–edge candidates).
     tri_normal: Vec<Vector>,
+    edge_bend_c: Vec<f64>,
     edge_bend: Vec<f64>,
+    /// Edges taking part in the edge–edge broad phase: on, and bent by more than
+    /// `BEND_C_ELIGIBLE` (or free) at the last list build.
+    edge_eligible: Vec<bool>,
+    eligible_edges: Vec<u32>,
 
     list_builds: u64,
     bvh_rebuilds: u64,
@@ -328,7 +335,10 @@ impl SelfContact {
             cls_chunks: Vec::new(),
             edge_flip,
             tri_normal: Vec::new(),
+            edge_bend_c: Vec::new(),
             edge_bend: Vec::new(),
+            edge_eligible: Vec::new(),
+            eligible_edges: Vec::new(),
             list_builds: 0,
             bvh_rebuilds: 0,
         };
@@ -531,6 +541,22 @@ impl SelfContact {
                 return Err(ContactError::NonFinitePosition { node });
             }
         }
+        // Bend weights of the edges (edge–edge pairs exist only between bent edges); an edge
+        // that was not eligible at the last list build but is bent now forces a new list.
+        if self.opts.edge_edge {
+            self.update_bends(positions);
+            if self.list_valid {
+                let (elig, bend) = (&self.edge_eligible, &self.edge_bend);
+                let edge_on = &self.masks.edge_on;
+                let stale = (0..bend.len())
+                    .into_par_iter()
+                    .with_min_len(CHUNK)
+                    .any(|e| bend[e] > 0.0 && edge_on[e] && !elig[e]);
+                if stale {
+                    self.list_valid = false;
+                }
+            }
+        }
         if !self.list_valid || worst > margin * margin {
             stats.bvh_rebuilt = self.build_list(positions);
             stats.list_rebuilt = true;
@@ -543,6 +569,36 @@ impl SelfContact {
         self.narrow(positions, forces_out, &mut stats);
         stats.narrow_phase = t1.elapsed();
         Ok(stats)
+    }
+
+    /// Unit normals of all triangles, then the bend `c = 1 − n₁·n₂` (∞ on a free edge) and
+    /// the bend weight of every edge (see [`crate::edge_weight`]).
+    fn update_bends(&mut self, positions: &[P]) {
+        let tris = &self.triangles;
+        let x = |i: u32| Vector::from_array(positions[i as usize]);
+        fill_parallel(&mut self.tri_normal, tris.len(), |t| {
+            let [a, b, c] = tris[t].map(x);
+            normal(a, b, c).0
+        });
+        let tn = &self.tri_normal;
+        let edge_tris = &self.edge_tris;
+        let edge_flip = &self.edge_flip;
+        fill_parallel(&mut self.edge_bend_c, self.edges.len(), |e| {
+            let [t1, t2] = edge_tris[e];
+            if t2 == u32::MAX {
+                f64::INFINITY
+            } else {
+                bend(tn[t1 as usize], tn[t2 as usize], edge_flip[e])
+            }
+        });
+        let c = &self.edge_bend_c;
+        fill_parallel(&mut self.edge_bend, self.edges.len(), |e| {
+            if c[e].is_infinite() {
+                1.0
+            } else {
+                bend_weight_of(c[e])
+            }
+        });
     }
 
     /// Broad phase: refreshes the BVHs and rebuilds the candidate lists. Returns whether a
@@ -566,11 +622,27 @@ impl SelfContact {
             (Aabb::new(b.mins - fat, b.maxs + fat), i as u32, 0.0)
         });
         let edges = &self.edges;
-        fill_parallel(&mut self.edge_tree.updates, edges.len(), |i| {
-            let e = edges[i];
+        // Eligible edges: on, and bent past BEND_C_ELIGIBLE (half the angle at which a bend
+        // weight starts) or free; the edge tree is built afresh over them.
+        self.edge_eligible.clear();
+        self.eligible_edges.clear();
+        if self.opts.edge_edge {
+            let c = &self.edge_bend_c;
+            let on = &self.masks.edge_on;
+            self.edge_eligible
+                .extend((0..edges.len()).map(|e| on[e] && c[e] > BEND_C_ELIGIBLE));
+            self.eligible_edges
+                .extend((0..edges.len() as u32).filter(|&e| self.edge_eligible[e as usize]));
+        } else {
+            self.edge_eligible.resize(edges.len(), false);
+        }
+        let elig = &self.eligible_edges;
+        fill_parallel(&mut self.edge_tree.updates, elig.len(), |i| {
+            let e = edges[elig[i] as usize];
             let b = exact_box(&[positions[e[0] as usize], positions[e[1] as usize]]);
             (Aabb::new(b.mins - fat, b.maxs + fat), i as u32, 0.0)
         });
+        self.edge_tree.built = false;
         let force = self.list_builds_since_bvh_rebuild + 1 >= self.opts.bvh_rebuild_every;
         let ratio = self.opts.bvh_rebuild_ratio;
         let mut rebuilt = false;
@@ -578,7 +650,8 @@ impl SelfContact {
             rebuilt |= self.tri_tree.update(&mut self.ws, ratio, force);
         }
         if self.opts.edge_edge {
-            rebuilt |= self.edge_tree.update(&mut self.ws, ratio, force);
+            // Always built afresh (over the eligible edges): not counted as a BVH rebuild.
+            self.edge_tree.update(&mut self.ws, ratio, force);
         }
         if rebuilt {
             self.bvh_rebuilds += 1;
@@ -647,13 +720,13 @@ impl SelfContact {
         // Edge–edge candidates.
         self.ee.clear();
         if self.opts.edge_edge && self.edge_tree.built {
-            let elist = &self.masks.edges;
+            let elist = &self.eligible_edges;
             let nchunks = elist.len().div_ceil(CHUNK);
             if self.ee_chunks.len() < nchunks {
                 self.ee_chunks.resize_with(nchunks, Vec::new);
             }
             let bvh = &self.edge_tree.bvh;
-            let edge_on = &self.masks.edge_on;
+            let eligible = &self.eligible_edges;
             elist
                 .par_chunks(CHUNK)
                 .zip(self.ee_chunks[..nchunks].par_iter_mut())
@@ -667,8 +740,9 @@ impl SelfContact {
                         );
                         let q = Aabb::new(p0.min(p1), p0.max(p1));
                         let start = out.len();
-                        for eb in bvh.intersect_aabb(&q) {
-                            if eb <= ea || !edge_on[eb as usize] {
+                        for leaf in bvh.intersect_aabb(&q) {
+                            let eb = eligible[leaf as usize];
+                            if eb <= ea {
                                 continue;
                             }
                             let f = edges[eb as usize];
@@ -746,26 +820,6 @@ impl SelfContact {
             });
 
         let tt1 = Instant::now();
-        // Edge–edge: bend weights of every edge at the current positions (only when there
-        // are edge–edge candidates), then the pairs.
-        if !self.ee.is_empty() {
-            let tn = &mut self.tri_normal;
-            fill_parallel(tn, tris.len(), |t| {
-                let [a, b, c] = tris[t].map(x);
-                normal(a, b, c).0
-            });
-            let tn = &self.tri_normal;
-            let edge_tris = &self.edge_tris;
-            let edge_flip = &self.edge_flip;
-            fill_parallel(&mut self.edge_bend, edges.len(), |e| {
-                let [t1, t2] = edge_tris[e];
-                if t2 == u32::MAX {
-                    1.0
-                } else {
-                    bend_weight(tn[t1 as usize], tn[t2 as usize], edge_flip[e])
-                }
-            });
-        }
         if self.ee_act_chunks.len() < nee {
             self.ee_act_chunks.resize_with(nee, Vec::new);
         }

@@ -79,9 +79,8 @@ pub fn triangle_edges(triangles: &[[u32; 3]], edges: &[[u32; 2]]) -> Vec<[u32; 3
 pub struct Masks {
     /// Ids of nodes tested as contact vertices (on an active triangle, not excluded), ascending.
     pub vertices: Vec<u32>,
-    /// Ids of edges tested in edge–edge pairs (on an active triangle, no excluded end), ascending.
-    pub edges: Vec<u32>,
-    /// `edge_on[e]`: edge `e` is in `edges`.
+    /// `edge_on[e]`: edge `e` takes part in edge–edge pairs (on an active triangle, no
+    /// excluded end).
     pub edge_on: Vec<bool>,
 }
 
@@ -119,11 +118,7 @@ pub fn masks(
     for &e in &edge_ids {
         edge_on[e as usize] = true;
     }
-    Masks {
-        vertices,
-        edges: edge_ids,
-        edge_on,
-    }
+    Masks { vertices, edge_on }
 }
 
 #[cfg(test)]

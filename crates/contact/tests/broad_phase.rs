@@ -3,7 +3,7 @@
 
 mod common;
 use cleft_contact::distance::{point_triangle, segment_segment};
-use cleft_contact::edge_weight::{bend_weight, edge_pair_weight, normal};
+use cleft_contact::edge_weight::{BEND_C_ELIGIBLE, bend, bend_weight, edge_pair_weight, normal};
 use cleft_contact::{ContactOptions, SelfContact, Stiffness};
 use common::{P, Rng, grid, merge};
 use parry3d_f64::math::Vector;
@@ -120,29 +120,8 @@ fn brute_active(pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
         }
     }
     // Bend weight of an edge from its faces (brute search), 1 on a free edge.
-    let bend = |e: [u32; 2]| {
-        let faces: Vec<&[u32; 3]> = tris
-            .iter()
-            .filter(|t| t.contains(&e[0]) && t.contains(&e[1]))
-            .collect();
-        if faces.len() < 2 {
-            return 1.0;
-        }
-        let n = |t: &[u32; 3]| {
-            normal(
-                v(pos[t[0] as usize]),
-                v(pos[t[1] as usize]),
-                v(pos[t[2] as usize]),
-            )
-            .0
-        };
-        let runs_forward = |t: &[u32; 3]| (0..3).any(|k| t[k] == e[0] && t[(k + 1) % 3] == e[1]);
-        bend_weight(
-            n(faces[0]),
-            n(faces[1]),
-            runs_forward(faces[0]) == runs_forward(faces[1]),
-        )
-    };
+    let bend =
+        |e: [u32; 2]| faces_of(pos, tris, e).map_or(1.0, |(n1, n2, f)| bend_weight(n1, n2, f));
     let (_, ee_near) = brute(pos, tris, gap);
     let ee = ee_near
         .iter()
@@ -158,6 +137,36 @@ fn brute_active(pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
         })
         .count();
     (vt, ee)
+}
+
+/// Faces of edge `e` (brute search): their unit normals and whether they run through the edge
+/// in the same direction (inconsistent winding).
+fn faces_of(pos: &[P], tris: &[[u32; 3]], e: [u32; 2]) -> Option<(Vector, Vector, bool)> {
+    let faces: Vec<&[u32; 3]> = tris
+        .iter()
+        .filter(|t| t.contains(&e[0]) && t.contains(&e[1]))
+        .collect();
+    if faces.len() < 2 {
+        return None;
+    }
+    let n = |t: &[u32; 3]| {
+        normal(
+            v(pos[t[0] as usize]),
+            v(pos[t[1] as usize]),
+            v(pos[t[2] as usize]),
+        )
+        .0
+    };
+    let forward = |t: &[u32; 3]| (0..3).any(|k| t[k] == e[0] && t[(k + 1) % 3] == e[1]);
+    Some((
+        n(faces[0]),
+        n(faces[1]),
+        forward(faces[0]) == forward(faces[1]),
+    ))
+}
+
+fn eligible(pos: &[P], tris: &[[u32; 3]], e: [u32; 2]) -> bool {
+    faces_of(pos, tris, e).is_none_or(|(n1, n2, flip)| bend(n1, n2, flip) > BEND_C_ELIGIBLE)
 }
 
 /// A random crumpled mesh: a 5×5 sheet and a second 4×4 sheet, both with large random
@@ -191,6 +200,11 @@ proptest! {
             if s.list_rebuilt {
                 // Right after a broad phase the list is exactly the pairs within r.
                 let (bvt, bee) = brute(&pos, &tris, r);
+                // Edge–edge candidates only between edges bent past 2.5° (or free).
+                let bee: Vec<_> = bee
+                    .into_iter()
+                    .filter(|(e, f)| eligible(&pos, &tris, *e) && eligible(&pos, &tris, *f))
+                    .collect();
                 let (cvt, cee) = c.candidates();
                 prop_assert_eq!(&cvt, &bvt, "step {}", step);
                 prop_assert_eq!(&cee, &bee, "step {}", step);
