@@ -4,10 +4,8 @@
 //! The output folder gets `shear.mcap`, the VTU series `shear_*.vtu` + `shear.pvd`, and
 //! `force_history.csv` (time, displacement, shear force, strain and kinetic energy).
 
-use std::io::Write;
 use std::path::PathBuf;
 
-use anyhow::Context;
 use clap::{Args, ValueEnum};
 use cleft_core::CoreError;
 use cleft_core::observer::{Observer, Observers};
@@ -15,6 +13,7 @@ use cleft_core::procedure::shear::{
     ShearConfig, ShearMethod, read_sf420_tests, run_shear, wong_pellegrino,
 };
 use cleft_core::record_observer::{RecordObserver, RecordOptions};
+use cleft_core::summary::ShearCase;
 
 use crate::error;
 use crate::progress::Progress;
@@ -157,20 +156,7 @@ pub fn run(a: ShearArgs) -> anyhow::Result<()> {
         rec.finish(true, "")?;
     }
     if let Some(dir) = &a.out {
-        let p = dir.join("force_history.csv");
-        let mut f =
-            std::fs::File::create(&p).with_context(|| format!("writing {}", p.display()))?;
-        writeln!(
-            f,
-            "time_s,displacement_m,shear_force_N,strain_energy_J,kinetic_energy_J"
-        )?;
-        for s in &r.history {
-            writeln!(
-                f,
-                "{},{},{},{},{}",
-                s.time, s.displacement, s.shear_force, s.strain_energy, s.kinetic_energy
-            )?;
-        }
+        r.write_force_history(&dir.join("force_history.csv"))?;
     }
     let exact = if a.material == Material::Isotropic {
         Some(wong_pellegrino::sigma1_exact_pk2() / 1e6)
@@ -179,30 +165,15 @@ pub fn run(a: ShearArgs) -> anyhow::Result<()> {
     };
     let _ = sim;
     if a.json {
-        let mut j = serde_json::json!({
-            "material": format!("{:?}", a.material).to_lowercase(),
-            "method": match method { ShearMethod::Explicit => "explicit", ShearMethod::QuasiStatic => "quasi-static" },
-            "sigma1_mid_MPa": r.sigma1_mid / 1e6,
-            "stress_measure": "PK2",
-            "sigma1_exact_MPa": exact,
-            "sigma2_min_MPa": r.sigma2_min / 1e6,
-            "wrinkle_angle_mid_deg": r.wrinkle_angle_mid_deg,
-            "wrinkle_angle_mean_deg": r.wrinkle_angle_mean_deg,
-            "strain_energy_mJ": r.strain_energy * 1e3,
-            "shear_force_N": r.shear_force,
-            "n_triangles": r.n_triangles,
-            "n_taut": r.n_taut,
-            "n_wrinkled": r.n_wrinkled,
-            "n_slack": r.n_slack,
-            "iterations": r.iterations,
-            "energy_balance_error": r.energy_balance_error,
-            "wall_s": r.wall_s,
-        });
-        if a.material == Material::Sf420 {
-            j["shear_force_end_of_ramp_N"] = serde_json::json!(r.shear_force_end_of_ramp);
-            j["test"] = serde_json::json!(a.test);
-            j["increments"] = serde_json::json!(a.increments);
-        }
+        // the same summary as the Python `cleft.shear(...).summary` (core `ShearResult::summary`)
+        let case = match a.material {
+            Material::Isotropic => ShearCase::Isotropic,
+            Material::Sf420 => ShearCase::Sf420 {
+                test: &a.test,
+                increments: a.increments,
+            },
+        };
+        let j = r.summary(case, method);
         println!("{}", serde_json::to_string_pretty(&j)?);
     } else {
         println!(
