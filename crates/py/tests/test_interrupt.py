@@ -99,3 +99,16 @@ def test_finished_inflation_files(tmp_path):
     hull = cleft.read_run(tmp_path / "hull.mcap")
     assert hull.complete and len(hull.triangles) == r.summary["n_triangles"]
     assert abs(hull.positions[-1] - r.positions).max() == 0.0
+
+
+def test_keyboard_interrupt_during_clefting_test(tmp_path):
+    # Ctrl-C once the cleft is being seeded (the recorder is on the hull from there)
+    def ctrl_c(d):
+        if d["step"] == "seed cleft" and d["event"] == "progress" and d["iteration"] > 0:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        cleft.cleft_test(DESIGN, resolution="8x2", out=tmp_path, progress=ctrl_c)
+    run = cleft.read_run(tmp_path / "cleft-test.mcap")
+    assert run.summary["complete"] == "false" and run.summary["reason"] == "interrupted"
+    assert not (tmp_path / "summary.json").exists()
