@@ -22,18 +22,20 @@
 //! only across a convex ridge (or a free edge of the film, which one can go round) can an
 //! edge slip between vertices, and only where the other edge is a ridge too are its own ends
 //! not enough (a flat or valley patch around an edge holds it by its vertices likewise).
-//! Each edge therefore carries a bend weight `b(e) = ψ(c/c₀)`, `c = 1 − n₁·n₂` the bend of its
-//! two faces (`n` oriented consistently through the edge), ramping from 0 at a 5° bend
-//! (`c = 1 − cos 5°`) to 1 at 20° (`c₀ = 1 − cos 20°`): a ridge of bend β rises
-//! (L/2)·sin(β/2) over the chord of an edge of length L spanning it, 0.02 L at 5° (a tenth of
-//! a gap of L/5: the edge's own vertex pairs still hold it well within the gap; below 5° the
-//! jitter of a flat film would otherwise switch pairs on everywhere), 0.09 L at 20° (half such
-//! a gap: from there on the edge–edge pair is fully needed); `b = 1` on a free edge (one face). The pair weight is `w·b(E)·b(F)`: sheets
-//! lying flat on each other have no edge–edge pairs at all (their vertex–face pairs hold
-//! them), creases and free edges crossing each other have full ones.
+//! How far a ridge of bend β pokes above the chord of an edge of length `L` lying across it
+//! is its *rise* `ρ = (L/2)·sin(β/2)`; with `cos β = n₁·n₂` (the normals of the edge's two
+//! faces, oriented consistently through the edge) `sin(β/2) = √(c/2)`, `c = 1 − n₁·n₂`, and we
+//! take `L` = the edge's own length (neighbouring edges of a film mesh are alike). Each edge
+//! carries the bend weight `b(e) = ψ((ρ/g − 0.2)/0.3)`: no edge–edge pairs while the rise is
+//! below a fifth of the gap (the edge's own vertex pairs keep it at `g − pen − ρ`, still well
+//! off the other surface, and the jitter of a flat film would otherwise switch pairs on and
+//! off everywhere), full weight from half the gap on; `b = 1` on a free edge (one face). The
+//! pair weight is `w·b(E)·b(F)`: sheets lying flat on each other have no edge–edge pairs at
+//! all (their vertex–face pairs hold them), creases and free edges crossing each other have
+//! full ones.
 //!
 //! The pair energy is `w·b(E)·b(F)·½k(g−d)²` and its force the exact gradient, including
-//! `−½k(g−d)²∇(w b b)` (the bend gradients act on the four nodes of each edge's two faces).
+//! `−½k(g−d)²∇(w b b)` (a bend weight depends on the four nodes of its edge's two faces).
 
 use parry3d_f64::math::Vector;
 
@@ -128,34 +130,41 @@ pub fn edge_pair_weight(
     (w, [w_r - w_d1, w_d1, -w_d2 - w_r, w_d2])
 }
 
-/// `1 − cos 20°`: the bend `c = 1 − n₁·n₂` of full edge–edge weight (module docs).
-pub const BEND_C0: f64 = 0.060_307_379_214_091_57;
-/// `1 − cos 5°`: bends below it have no edge–edge pairs (module docs).
-pub const BEND_C_MIN: f64 = 0.003_805_301_908_254_455;
+/// Rise (in gaps) below which an edge has no edge–edge pairs (module docs).
+pub const RISE_MIN: f64 = 0.2;
+/// Rise (in gaps) from which an edge has full edge–edge weight (module docs).
+pub const RISE_FULL: f64 = 0.5;
+/// Rise (in gaps) past which an edge takes part in the edge–edge broad phase at a list build;
+/// an edge not taking part whose rise passes [`RISE_MIN`] later triggers a new list.
+pub const RISE_ELIGIBLE: f64 = 0.1;
 
-/// `1 − cos 2.5°`: edges bent less than this (half the angle where bend weights start) at a
-/// list build take no part in the edge–edge broad phase until one of them is bent past 5°,
-/// which triggers a new list.
-pub const BEND_C_ELIGIBLE: f64 = 0.000_951_778_418_142_201_8;
-
-/// Bend `c = 1 − n₁·n₂` of an edge from the unit normals of its two faces (`flip`: see
-/// [`bend_weight`]).
+/// Bend `c = 1 − n₁·n₂` of an edge from the unit normals of its two faces, `flip` = the
+/// second face runs through the edge in the same direction as the first (inconsistent
+/// winding: its normal is reversed).
 #[inline]
 pub fn bend(n1: Vector, n2: Vector, flip: bool) -> f64 {
     let s = if flip { -1.0 } else { 1.0 };
     1.0 - s * n1.dot(n2)
 }
 
-/// Bend weight from the bend `c` (see the module docs).
+/// Rise `ρ = (L/2)·√(c/2)` of an edge of length `len` and bend `c`, m.
 #[inline]
-pub fn bend_weight_of(c: f64) -> f64 {
-    bend_psi(c).0
+pub fn rise(c: f64, len: f64) -> f64 {
+    0.5 * len * (0.5 * c.max(0.0)).sqrt()
 }
 
+/// Bend weight `ψ((ρ/g − 0.2)/0.3)` and its derivative with respect to `ρ`.
 #[inline]
-fn bend_psi(c: f64) -> (f64, f64) {
-    let (w, g) = psi((c - BEND_C_MIN) / (BEND_C0 - BEND_C_MIN));
-    (w, g / (BEND_C0 - BEND_C_MIN))
+fn rise_psi(rho: f64, gap: f64) -> (f64, f64) {
+    let span = RISE_FULL - RISE_MIN;
+    let (w, g) = psi((rho / gap - RISE_MIN) / span);
+    (w, g / (span * gap))
+}
+
+/// Bend weight of an edge of rise `rho` (see the module docs).
+#[inline]
+pub fn bend_weight_of(rho: f64, gap: f64) -> f64 {
+    rise_psi(rho, gap).0
 }
 
 /// Unit normal and twice the area of triangle `(a, b, c)`.
@@ -170,37 +179,45 @@ pub fn normal(a: Vector, b: Vector, c: Vector) -> (Vector, f64) {
     }
 }
 
-/// Bend weight `ψ(c/c₀)` of an edge from the unit normals of its two faces, `flip` = the
-/// second face runs through the edge in the same direction as the first (inconsistent
-/// winding: its normal is reversed).
-#[inline]
-pub fn bend_weight(n1: Vector, n2: Vector, flip: bool) -> f64 {
-    let s = if flip { -1.0 } else { 1.0 };
-    bend_psi(1.0 - s * n1.dot(n2)).0
-}
-
-/// Gradient of the bend weight with respect to the corners of the two faces `t1 = (a1, b1,
-/// c1)`, `t2 = (a2, b2, c2)` (in the order given).
-pub fn bend_weight_gradient(t1: [Vector; 3], t2: [Vector; 3], flip: bool) -> [[Vector; 3]; 2] {
-    let s = if flip { -1.0 } else { 1.0 };
+/// Bend weight of the edge shared by faces `t1`, `t2` (corner positions), the edge being
+/// corners `e_local[0] → e_local[1]` of `t1`, and its gradient with respect to the corners of
+/// `t1` and of `t2` (the edge-length part is put on `t1`'s edge corners).
+pub fn bend_weight_gradient(
+    t1: [Vector; 3],
+    t2: [Vector; 3],
+    e_local: [usize; 2],
+    flip: bool,
+    gap: f64,
+) -> (f64, [[Vector; 3]; 2]) {
+    let e = [t1[e_local[0]], t1[e_local[1]]];
+    let sg = if flip { -1.0 } else { 1.0 };
     let (n1, l1) = normal(t1[0], t1[1], t1[2]);
     let (n2, l2) = normal(t2[0], t2[1], t2[2]);
     let dot = n1.dot(n2);
-    let (_, g) = bend_psi(1.0 - s * dot);
-    if g == 0.0 || l1 == 0.0 || l2 == 0.0 {
-        return [[Vector::ZERO; 3]; 2];
+    let c = 1.0 - sg * dot;
+    let d = e[1] - e[0];
+    let len = d.length();
+    let h = (0.5 * c.max(0.0)).sqrt();
+    let (w, g) = rise_psi(0.5 * len * h, gap);
+    let mut out = [[Vector::ZERO; 3]; 2];
+    if g == 0.0 || l1 == 0.0 || l2 == 0.0 || h == 0.0 || len == 0.0 {
+        return (w, out);
     }
-    // ∂b/∂(n1·n2) = −s ∂b/∂c; ∂(n1·n2)/∂N1 = (n2 − (n1·n2) n1)/|N1|, N1 = (b−a)×(c−a):
+    // ρ = (L/2) h, h = √(c/2): ∂ρ = (h/2) ∂L + (L/2)/(4h) ∂c; ∂c = −sg ∂(n1·n2);
+    // ∂(n1·n2)/∂N1 = (n2 − (n1·n2) n1)/|N1|, N1 = (b−a)×(c−a):
     // ∂(N·P)/∂b = (c−a)×P, ∂/∂c = P×(b−a), ∂/∂a = −(both).
-    let scale = -s * g;
+    let k_c = -sg * g * (0.5 * len) / (4.0 * h);
     let corner = |t: [Vector; 3], p: Vector| {
         let gb = (t[2] - t[0]).cross(p);
         let gc = p.cross(t[1] - t[0]);
         [-(gb + gc), gb, gc]
     };
-    let p1 = (n2 - n1 * dot) * (scale / l1);
-    let p2 = (n1 - n2 * dot) * (scale / l2);
-    [corner(t1, p1), corner(t2, p2)]
+    out[0] = corner(t1, (n2 - n1 * dot) * (k_c / l1));
+    out[1] = corner(t2, (n1 - n2 * dot) * (k_c / l2));
+    let dl = d / len * (g * 0.5 * h);
+    out[0][e_local[0]] -= dl;
+    out[0][e_local[1]] += dl;
+    (w, out)
 }
 
 #[cfg(test)]
@@ -258,9 +275,10 @@ mod tests {
 
     #[test]
     fn bend_weight_and_its_gradient() {
-        // Two faces on the edge (0,0,0)–(1,0,0), the second folded by angle β about it:
-        // c = 1 − cos β; 10° → ψ((c − (1 − cos 5°))/((1 − cos 20°) − (1 − cos 5°))),
-        // 20° and beyond → 1, 4° and flat → 0.
+        // Two faces on the edge (0,0,0)–(1,0,0), the second folded by β about it; gap 0.1:
+        // rise ρ = ½ sin(β/2); weight ψ((ρ/0.1 − 0.2)/0.3): 0 up to β = 2 asin(0.04) = 4.6°,
+        // 1 from β = 2 asin(0.1) = 11.5° on.
+        let gap = 0.1;
         let face = |beta: f64| {
             let (sn, cs) = beta.to_radians().sin_cos();
             let t1 = [
@@ -275,43 +293,52 @@ mod tests {
             ];
             (t1, t2)
         };
-        let w = |t1: [Vector; 3], t2: [Vector; 3]| {
-            let (n1, _) = normal(t1[0], t1[1], t1[2]);
-            let (n2, _) = normal(t2[0], t2[1], t2[2]);
-            bend_weight(n1, n2, false)
-        };
-        let (a, b) = face(0.0);
-        assert_eq!(w(a, b), 0.0);
-        let (a, b) = face(25.0);
-        assert_eq!(w(a, b), 1.0);
-        let (a, b) = face(4.0);
-        assert_eq!(w(a, b), 0.0);
-        let (a, b) = face(10.0);
-        let x = (5f64.to_radians().cos() - 10f64.to_radians().cos())
-            / (5f64.to_radians().cos() - 20f64.to_radians().cos());
+        let w =
+            |t1: [Vector; 3], t2: [Vector; 3]| bend_weight_gradient(t1, t2, [0, 1], false, gap).0;
+        for (beta, want) in [(0.0, 0.0), (4.5, 0.0), (12.0, 1.0), (90.0, 1.0)] {
+            let (a, b) = face(beta);
+            assert_eq!(w(a, b), want, "{beta}°");
+        }
+        let (a, b) = face(8.0);
+        let x = (0.5 * 4f64.to_radians().sin() / gap - 0.2) / 0.3;
         assert!((w(a, b) - x * x * (3.0 - 2.0 * x)).abs() < 1e-12);
-        assert!((BEND_C0 - (1.0 - 20f64.to_radians().cos())).abs() < 1e-16);
-        assert!((BEND_C_MIN - (1.0 - 5f64.to_radians().cos())).abs() < 1e-16);
-        // Gradient against central differences at 10°.
-        let g = bend_weight_gradient(a, b, false);
+        let n = |t: [Vector; 3]| normal(t[0], t[1], t[2]).0;
+        let c = bend(n(a), n(b), false);
+        assert!((c - (1.0 - 8f64.to_radians().cos())).abs() < 1e-14);
+        assert!((bend_weight_of(rise(c, 1.0), gap) - w(a, b)).abs() < 1e-14);
+        // Gradient against central differences at 8° with a longer edge (length part).
+        let (mut a, mut b) = face(8.0);
+        a[1].x = 1.1;
+        b[0].x = 1.1;
+        let g = bend_weight_gradient(a, b, [0, 1], false, gap).1;
         let h = 1e-7;
-        for f in 0..2 {
-            for corner in 0..3 {
-                for k in 0..3 {
+        for corner in 0..3 {
+            for k in 0..3 {
+                // Move a corner of t2 alone, or a corner of t1 together with its copy in t2.
+                for f in 0..2 {
                     let (mut ap, mut bp, mut am, mut bm) = (a, b, a, b);
-                    if f == 0 {
+                    let want = if f == 0 {
                         ap[corner][k] += h;
                         am[corner][k] -= h;
+                        // shared nodes: t1[0] = t2[1], t1[1] = t2[0]
+                        let mut gsum = g[0][corner][k];
+                        if corner < 2 {
+                            let other = 1 - corner;
+                            bp[other][k] += h;
+                            bm[other][k] -= h;
+                            gsum += g[1][other][k];
+                        }
+                        gsum
                     } else {
+                        if corner < 2 {
+                            continue;
+                        }
                         bp[corner][k] += h;
                         bm[corner][k] -= h;
-                    }
+                        g[1][corner][k]
+                    };
                     let fd = (w(ap, bp) - w(am, bm)) / (2.0 * h);
-                    assert!(
-                        (fd - g[f][corner][k]).abs() < 1e-6,
-                        "{f} {corner} {k}: {fd} vs {}",
-                        g[f][corner][k]
-                    );
+                    assert!((fd - want).abs() < 1e-6, "{f} {corner} {k}: {fd} vs {want}");
                 }
             }
         }

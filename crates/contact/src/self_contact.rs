@@ -42,7 +42,7 @@ use crate::distance::{
     segment_segment_lower_bound,
 };
 use crate::edge_weight::{
-    BEND_C_ELIGIBLE, bend, bend_weight_gradient, bend_weight_of, edge_pair_weight, normal,
+    RISE_ELIGIBLE, bend, bend_weight_gradient, bend_weight_of, edge_pair_weight, normal, rise,
 };
 use crate::intersect::exact_box;
 use crate::options::{ContactOptions, Stiffness};
@@ -233,10 +233,10 @@ pub struct SelfContact {
     /// Unit normals of the triangles and bend weights of the edges at the current step
     /// (filled only when there are edge–edge candidates).
     tri_normal: Vec<Vector>,
-    edge_bend_c: Vec<f64>,
+    edge_rise: Vec<f64>,
     edge_bend: Vec<f64>,
-    /// Edges taking part in the edge–edge broad phase: on, and bent by more than
-    /// `BEND_C_ELIGIBLE` (or free) at the last list build.
+    /// Edges taking part in the edge–edge broad phase: on, and with a rise above
+    /// `RISE_ELIGIBLE·gap` (or free) at the last list build.
     edge_eligible: Vec<bool>,
     eligible_edges: Vec<u32>,
 
@@ -335,7 +335,7 @@ impl SelfContact {
             cls_chunks: Vec::new(),
             edge_flip,
             tri_normal: Vec::new(),
-            edge_bend_c: Vec::new(),
+            edge_rise: Vec::new(),
             edge_bend: Vec::new(),
             edge_eligible: Vec::new(),
             eligible_edges: Vec::new(),
@@ -571,8 +571,8 @@ impl SelfContact {
         Ok(stats)
     }
 
-    /// Unit normals of all triangles, then the bend `c = 1 − n₁·n₂` (∞ on a free edge) and
-    /// the bend weight of every edge (see [`crate::edge_weight`]).
+    /// Unit normals of all triangles, then the rise `ρ` (m; ∞ on a free edge) and the bend
+    /// weight of every edge (see [`crate::edge_weight`]).
     fn update_bends(&mut self, positions: &[P]) {
         let tris = &self.triangles;
         let x = |i: u32| Vector::from_array(positions[i as usize]);
@@ -583,20 +583,23 @@ impl SelfContact {
         let tn = &self.tri_normal;
         let edge_tris = &self.edge_tris;
         let edge_flip = &self.edge_flip;
-        fill_parallel(&mut self.edge_bend_c, self.edges.len(), |e| {
+        let edges = &self.edges;
+        fill_parallel(&mut self.edge_rise, edges.len(), |e| {
             let [t1, t2] = edge_tris[e];
             if t2 == u32::MAX {
-                f64::INFINITY
-            } else {
-                bend(tn[t1 as usize], tn[t2 as usize], edge_flip[e])
+                return f64::INFINITY;
             }
+            let c = bend(tn[t1 as usize], tn[t2 as usize], edge_flip[e]);
+            let [a, b] = edges[e];
+            rise(c, (x(b) - x(a)).length())
         });
-        let c = &self.edge_bend_c;
-        fill_parallel(&mut self.edge_bend, self.edges.len(), |e| {
-            if c[e].is_infinite() {
+        let rho = &self.edge_rise;
+        let gap = self.gap;
+        fill_parallel(&mut self.edge_bend, edges.len(), |e| {
+            if rho[e].is_infinite() {
                 1.0
             } else {
-                bend_weight_of(c[e])
+                bend_weight_of(rho[e], gap)
             }
         });
     }
@@ -622,15 +625,16 @@ impl SelfContact {
             (Aabb::new(b.mins - fat, b.maxs + fat), i as u32, 0.0)
         });
         let edges = &self.edges;
-        // Eligible edges: on, and bent past BEND_C_ELIGIBLE (half the angle at which a bend
-        // weight starts) or free; the edge tree is built afresh over them.
+        // Eligible edges: on, and with a rise past RISE_ELIGIBLE·gap (half the rise at which
+        // a bend weight starts) or free; the edge tree is built afresh over them.
         self.edge_eligible.clear();
         self.eligible_edges.clear();
         if self.opts.edge_edge {
-            let c = &self.edge_bend_c;
+            let rho = &self.edge_rise;
             let on = &self.masks.edge_on;
+            let r_min = RISE_ELIGIBLE * self.gap;
             self.edge_eligible
-                .extend((0..edges.len()).map(|e| on[e] && c[e] > BEND_C_ELIGIBLE));
+                .extend((0..edges.len()).map(|e| on[e] && rho[e] > r_min));
             self.eligible_edges
                 .extend((0..edges.len() as u32).filter(|&e| self.edge_eligible[e as usize]));
         } else {
@@ -883,8 +887,15 @@ impl SelfContact {
                             continue;
                         }
                         let (n1, n2) = (tris[t1 as usize], tris[t2 as usize]);
-                        let g =
-                            bend_weight_gradient(n1.map(x), n2.map(x), edge_flip[edge as usize]);
+                        let [ea, eb] = edges[edge as usize];
+                        let pos_of = |n: u32| n1.iter().position(|&m| m == n).unwrap_or(0);
+                        let (_, g) = bend_weight_gradient(
+                            n1.map(x),
+                            n2.map(x),
+                            [pos_of(ea), pos_of(eb)],
+                            edge_flip[edge as usize],
+                            gap,
+                        );
                         let scale = phi * w0 * b_other;
                         for (tri, gt) in [(n1, g[0]), (n2, g[1])] {
                             for i in 0..3 {

@@ -3,7 +3,9 @@
 
 mod common;
 use cleft_contact::distance::{point_triangle, segment_segment};
-use cleft_contact::edge_weight::{BEND_C_ELIGIBLE, bend, bend_weight, edge_pair_weight, normal};
+use cleft_contact::edge_weight::{
+    RISE_ELIGIBLE, bend, bend_weight_of, edge_pair_weight, normal, rise,
+};
 use cleft_contact::{ContactOptions, SelfContact, Stiffness};
 use common::{P, Rng, grid, merge};
 use parry3d_f64::math::Vector;
@@ -120,8 +122,14 @@ fn brute_active(pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
         }
     }
     // Bend weight of an edge from its faces (brute search), 1 on a free edge.
-    let bend =
-        |e: [u32; 2]| faces_of(pos, tris, e).map_or(1.0, |(n1, n2, f)| bend_weight(n1, n2, f));
+    let bend = |e: [u32; 2]| {
+        let r = rise_of(pos, tris, e);
+        if r.is_infinite() {
+            1.0
+        } else {
+            bend_weight_of(r, gap)
+        }
+    };
     let (_, ee_near) = brute(pos, tris, gap);
     let ee = ee_near
         .iter()
@@ -165,8 +173,16 @@ fn faces_of(pos: &[P], tris: &[[u32; 3]], e: [u32; 2]) -> Option<(Vector, Vector
     ))
 }
 
-fn eligible(pos: &[P], tris: &[[u32; 3]], e: [u32; 2]) -> bool {
-    faces_of(pos, tris, e).is_none_or(|(n1, n2, flip)| bend(n1, n2, flip) > BEND_C_ELIGIBLE)
+/// Rise of edge `e` (∞ for a free edge).
+fn rise_of(pos: &[P], tris: &[[u32; 3]], e: [u32; 2]) -> f64 {
+    let len = (v(pos[e[1] as usize]) - v(pos[e[0] as usize])).length();
+    faces_of(pos, tris, e).map_or(f64::INFINITY, |(n1, n2, flip)| {
+        rise(bend(n1, n2, flip), len)
+    })
+}
+
+fn eligible(pos: &[P], tris: &[[u32; 3]], e: [u32; 2], gap: f64) -> bool {
+    rise_of(pos, tris, e) > RISE_ELIGIBLE * gap
 }
 
 /// A random crumpled mesh: a 5×5 sheet and a second 4×4 sheet, both with large random
@@ -203,7 +219,7 @@ proptest! {
                 // Edge–edge candidates only between edges bent past 2.5° (or free).
                 let bee: Vec<_> = bee
                     .into_iter()
-                    .filter(|(e, f)| eligible(&pos, &tris, *e) && eligible(&pos, &tris, *f))
+                    .filter(|(e, f)| eligible(&pos, &tris, *e, gap) && eligible(&pos, &tris, *f, gap))
                     .collect();
                 let (cvt, cee) = c.candidates();
                 prop_assert_eq!(&cvt, &bvt, "step {}", step);
