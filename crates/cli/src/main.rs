@@ -26,6 +26,8 @@ enum Command {
     Design(cmd::design::DesignArgs),
     /// Symmetric inflation of a design (half-lobe sector or full hull).
     Inflate(cmd::inflate::InflateArgs),
+    /// The constraint-shift clefting test: does the design stay clefted (CF6 > 0.8) or deploy?
+    CleftTest(cmd::cleft_test::CleftTestArgs),
     /// What a run file holds: frames, final energies, intersections of the last frame.
     Inspect(cmd::inspect::InspectArgs),
     /// Write the frames of a run file as a VTU series (.vtu + .pvd) for ParaView.
@@ -40,6 +42,7 @@ fn main() {
         Command::Materials(c) => cmd::materials::run(c),
         Command::Design(a) => cmd::design::run(a),
         Command::Inflate(a) => cmd::inflate::run(a),
+        Command::CleftTest(a) => cmd::cleft_test::run(a),
         Command::Inspect(a) => cmd::inspect::run_inspect(a),
         Command::ExportVtk(a) => cmd::inspect::run_export_vtk(a),
         Command::Shear(a) => cmd::shear::run(a),

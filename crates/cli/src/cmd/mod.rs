@@ -1,4 +1,5 @@
 //! One module per subcommand.
+pub mod cleft_test;
 pub mod design;
 pub mod inflate;
 pub mod inspect;

@@ -1,0 +1,248 @@
+//! `cleft cleft-test FILE`: the constraint-shift clefting test of PROCEDURES.md §3 — will this
+//! design stay clefted (CF6 > 0.8) or deploy?
+//!
+//! With `--out DIR`: `cleft-test.mcap` (the whole test on the full hull: seeding, release and the
+//! follow-up, playable in Foxglove), `cleft-test_*.vtu` + `cleft-test.pvd`, `symmetric.vtu` and
+//! `cleft.vtu` style end states in the same series, `summary.json`, and PNG figures (θ–z maps of
+//! meridional and hoop stress and of Δr, tendon forces, energy history).
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use cleft_core::CoreError;
+use cleft_core::cleft_test::figures::write_figures;
+use cleft_core::cleft_test::{CleftMethod, CleftTestConfig, cleft_from_symmetric, symmetric_start};
+use cleft_core::geometry::{Design, Resolution};
+use cleft_core::observer::{Observer, Observers};
+use cleft_core::procedure::inflate::Symmetry;
+use cleft_core::record_observer::{RecordObserver, RecordOptions};
+
+use crate::error;
+use crate::progress::Progress;
+
+/// Solution method of the test's steps.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum MethodArg {
+    /// Quasi-static relaxation (default).
+    QuasiStatic,
+    /// Explicit dynamics with bulk viscosity.
+    Explicit,
+}
+
+/// Where the symmetric start is solved.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum StartArg {
+    /// Half-lobe sector, replicated (default).
+    Sector,
+    /// Full hull.
+    Hull,
+}
+
+/// Arguments of `cleft cleft-test`.
+#[derive(Args, Debug)]
+pub struct CleftTestArgs {
+    /// Design file (TOML), e.g. data/designs/nasa-b1.toml.
+    pub file: PathBuf,
+    /// Mesh: coarse (34x2), medium/thesis (68x2 per half lobe = 54 400 triangles for 200 lobes),
+    /// fine (68x4), or MxQ.
+    #[arg(long, default_value = "coarse")]
+    pub resolution: String,
+    /// Differential pressure at the bottom fitting, Pa (default: the design's test load).
+    #[arg(long)]
+    pub dp_bottom: Option<f64>,
+    /// Specific buoyancy b, Pa/m (default: the design's).
+    #[arg(long)]
+    pub gradient: Option<f64>,
+    /// Gravity, m/s² (default: the design's).
+    #[arg(long)]
+    pub gravity: Option<f64>,
+    /// Solution method of the clefting steps.
+    #[arg(long, value_enum, default_value = "quasi-static")]
+    pub method: MethodArg,
+    /// Where the symmetric start is solved.
+    #[arg(long, value_enum, default_value = "sector")]
+    pub start: StartArg,
+    /// Alternative lobe pattern of the design file.
+    #[arg(long)]
+    pub pattern: Option<String>,
+    /// Follow-up: after the test, raise Δp_D to this value (Pa) and relax again.
+    #[arg(long)]
+    pub raise_to: Option<f64>,
+    /// Output folder (MCAP, VTU, PNG figures, summary.json). Nothing is written without it.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the JSON summary on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn finite(name: &str, v: f64, nonneg: bool) -> anyhow::Result<f64> {
+    if !v.is_finite() || (nonneg && v < 0.0) {
+        return Err(error::input(format!(
+            "{name} {v}: give a finite number{}",
+            if nonneg { " >= 0" } else { "" }
+        )));
+    }
+    Ok(v)
+}
+
+/// The test configuration from the arguments (shared by the CLI and its tests).
+pub fn config(a: &CleftTestArgs) -> anyhow::Result<(Design, CleftTestConfig)> {
+    let mut d = Design::load(&a.file).map_err(|e| error::input(e.to_string()))?;
+    if let Some(p) = &a.pattern {
+        d = d
+            .with_alternative(p)
+            .map_err(|e| error::input(e.to_string()))?;
+    }
+    let res: Resolution = a
+        .resolution
+        .parse()
+        .map_err(|e: cleft_core::geometry::MeshError| error::input(format!("--resolution: {e}")))?;
+    let mut cfg = CleftTestConfig::for_design(&d, res);
+    if let Some(v) = a.dp_bottom {
+        cfg.dp_bottom = finite("--dp-bottom", v, false)?;
+    }
+    if let Some(v) = a.gradient {
+        cfg.gradient = finite("--gradient", v, true)?;
+    }
+    if let Some(v) = a.gravity {
+        cfg.gravity = finite("--gravity", v, true)?;
+    }
+    if let Some(v) = a.raise_to {
+        cfg.raise_dp_bottom = Some(finite("--raise-to", v, false)?);
+    }
+    cfg.method = match a.method {
+        MethodArg::QuasiStatic => CleftMethod::QuasiStatic,
+        MethodArg::Explicit => CleftMethod::Explicit,
+    };
+    cfg.symmetry = match a.start {
+        StartArg::Sector => Symmetry::HalfLobeSector,
+        StartArg::Hull => Symmetry::FullHull,
+    };
+    Ok((d, cfg))
+}
+
+/// Runs the command.
+pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
+    let (d, cfg) = config(&a)?;
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| error::input(format!("--out {}: {e}", dir.display())))?;
+    }
+    let mut progress = Progress::new(a.json);
+    let start = match symmetric_start(&d, &cfg, &mut progress) {
+        Ok(s) => s,
+        Err(e) => {
+            progress.finish();
+            return Err(e.into());
+        }
+    };
+    let mut recorder = match &a.out {
+        Some(dir) => Some(RecordObserver::create(
+            dir,
+            "cleft-test",
+            &start.balloon.model,
+            RecordOptions::default(),
+        )?),
+        None => None,
+    };
+    let result = {
+        let mut list: Vec<&mut dyn Observer> = vec![&mut progress];
+        if let Some(r) = recorder.as_mut() {
+            list.push(r);
+        }
+        cleft_from_symmetric(&d, &cfg, start, &mut Observers(list))
+    };
+    progress.finish();
+    let mut test = match result {
+        Ok(t) => t,
+        Err(e) => {
+            let interrupted = matches!(e, CoreError::Interrupted { .. });
+            if let Some(rec) = recorder {
+                let _ = rec.finish(false, if interrupted { "interrupted" } else { "failed" });
+            }
+            return Err(e.into());
+        }
+    };
+    let sym_wall: f64 = test
+        .summary
+        .steps
+        .iter()
+        .filter(|s| s.name.starts_with("symmetric"))
+        .map(|s| s.wall_s)
+        .sum();
+    test.summary.wall_s += sym_wall;
+    let s = &test.summary;
+    let json = serde_json::to_value(s)?;
+    if let Some(mut rec) = recorder {
+        for key in [
+            "V_sym_m3",
+            "V_cleft_m3",
+            "CF6",
+            "clefted",
+            "lobes_ingested",
+            "intersections",
+            "converged",
+        ] {
+            rec.summary(key, &json[key].to_string());
+        }
+        rec.finish(s.converged, if s.converged { "" } else { "not converged" })?;
+    }
+    if let Some(dir) = &a.out {
+        write_figures(&test, dir)?;
+        let tmp = dir.join("summary.json.partial");
+        std::fs::write(&tmp, serde_json::to_string_pretty(&json)?)?;
+        std::fs::rename(&tmp, dir.join("summary.json"))?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&json)?);
+    } else {
+        println!(
+            "{}: clefting test on {} film triangles, {:.1} s",
+            s.design, s.n_triangles, s.wall_s
+        );
+        println!("  V_sym               {:.3} m^3", s.v_sym_m3);
+        println!("  V_cleft             {:.3} m^3", s.v_cleft_m3);
+        println!(
+            "  CF6                 {:.4}  -> {}",
+            s.cf6,
+            if s.clefted {
+                "CLEFTED (CF6 > 0.8)"
+            } else {
+                "deploys (CF6 <= 0.8)"
+            }
+        );
+        println!("  lobes ingested      {:.2}", s.lobes_ingested);
+        println!("  delta strain energy {:.3} J", s.delta_strain_energy_j);
+        println!(
+            "  delta gas potential {:.3} J (mean pressure {:.3} Pa)",
+            s.delta_gas_potential_j, s.mean_pressure_pa
+        );
+        println!("  bottom fitting moved {:.4} m", s.bottom_fitting_shift_m);
+        println!(
+            "  tendon force away from the cleft {:.2} N",
+            s.tendon_force_away_n
+        );
+        println!("  intersections       {}", s.intersections);
+        if let (Some(v), Some(p)) = (s.raised_v_m3, s.raised_dp_bottom_pa) {
+            println!(
+                "  raised to {p} Pa: V = {v:.3} m^3, lobes ingested {:.2}",
+                s.raised_lobes_ingested.unwrap_or(0.0)
+            );
+        }
+        for st in &s.steps {
+            println!(
+                "  step {:<32} {:>8} iterations, residual {:.2e}, V = {:.3} m^3, {:.1} s",
+                st.name,
+                st.iterations,
+                st.residual.unwrap_or(f64::NAN),
+                st.volume_m3,
+                st.wall_s
+            );
+        }
+    }
+    if !s.converged {
+        anyhow::bail!("the clefting test did not converge (see the steps above)");
+    }
+    Ok(())
+}
