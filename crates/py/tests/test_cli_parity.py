@@ -1,7 +1,8 @@
-"""The same scenario through the CLI (``cleft shear|inflate ... --json``) and through Python
-(``cleft.shear(...).summary``, ``cleft.inflate(...).summary``) gives identical summaries: the
-same keys and the same values, bit for bit, except the wall-clock timings ``wall_s``. The
-summaries are built by the core (``ShearResult::summary``, ``Inflation::summary_json``); the
+"""The same scenario through the CLI (``cleft shear|inflate|cleft-test ... --json``) and through
+Python (``cleft.shear/inflate/cleft_test(...).summary``) gives identical summaries: the same
+keys and the same values, bit for bit, except the wall-clock timings ``wall_s``. The summaries
+are built by the core (``ShearResult::summary``, ``Inflation::summary_json``, the serialised
+``CleftTestSummary``); the
 solver is deterministic (the same bits for any thread count and build profile), so any difference
 is a difference in what the two doors run.
 
@@ -113,3 +114,15 @@ def test_inflate_cli_and_python_give_identical_summaries(cli, args, kwargs):
     b = cleft.inflate(design, **kwargs).summary
     assert_identical(a, b)
     assert b["converged"] and b["volume_m3"] > 0
+
+
+def test_cleft_test_cli_and_python_give_identical_summaries(cli, test48_cleft):
+    # the Python run is the shared 12x2 test-48 clefting test of conftest.py
+    help_ = subprocess.run([str(cli), "cleft-test", "--help"], capture_output=True, text=True)
+    if help_.returncode != 0:
+        pytest.skip(f"{cli} has no `cleft-test` command (rebuild it: cargo build --release -p cleft-cli)")
+    design = ROOT / "data" / "designs" / "test-48.toml"
+    a = cli_summary(cli, [str(design), "--resolution", "12x2"], ROOT, command="cleft-test")
+    b = test48_cleft[0].summary
+    assert_identical(a, b)
+    assert b["converged"] and b["clefted"] == (b["CF6"] > 0.8)

@@ -282,13 +282,7 @@ def test_inflate_bad_design_file(tmp_path):
 # --- constraint-shift clefting test ----------------------------------------------------------
 
 
-@pytest.fixture(scope="module")
-def test48_cleft(tmp_path_factory):
-    """One clefting test of the 48-lobe test balloon on a coarse mesh (a few seconds)."""
-    out = tmp_path_factory.mktemp("cleft-test")
-    seen: list = []
-    r = cleft.cleft_test(DESIGNS / "test-48.toml", resolution="12x2", out=out, progress=seen.append)
-    return r, seen, out
+# `test48_cleft` (conftest.py): one 12x2 clefting test of test-48, shared with the CLI parity test
 
 
 def test_cleft_test_volumes_and_cf6_from_the_arrays(test48_cleft):
@@ -351,3 +345,27 @@ def test_cleft_test_design_dict_error():
     with pytest.raises(cleft.InputError) as ei:
         cleft.cleft_test(d)
     assert ei.value.field == "tendon.ea_n" and ei.value.path == "<design dict>"
+
+
+def test_the_gil_is_released_while_the_solver_runs():
+    # a pure-Python thread keeps counting while the solver steps (it could not run at all if the
+    # native call held the GIL: no bytecode of the main thread executes during the solve)
+    import threading
+
+    count = [0]
+    stop = threading.Event()
+
+    def spin():
+        while not stop.is_set():
+            count[0] += 1
+
+    t = threading.Thread(target=spin)
+    t.start()
+    try:
+        before = count[0]
+        cleft.shear(triangles=COARSE, method="explicit")
+        during = count[0] - before
+    finally:
+        stop.set()
+        t.join()
+    assert during > 10_000
