@@ -122,6 +122,9 @@ pub struct Step {
     pub begin_increment: bool,
     /// Start the step at rest (zero velocities): "converge at constant load" restarts.
     pub start_at_rest: bool,
+    /// Self-contact on in this step (default true; only acts if the simulation has a contact
+    /// stage, see `Simulation::enable_contact`).
+    pub contact: bool,
 }
 
 impl Step {
@@ -133,6 +136,7 @@ impl Step {
             method: Method::Explicit(settings),
             begin_increment: false,
             start_at_rest: false,
+            contact: true,
         }
     }
     /// A quasi-static step.
@@ -143,7 +147,13 @@ impl Step {
             method: Method::QuasiStatic(settings),
             begin_increment: false,
             start_at_rest: true,
+            contact: true,
         }
+    }
+    /// Builder: self-contact on or off in this step.
+    pub fn with_contact(mut self, on: bool) -> Self {
+        self.contact = on;
+        self
     }
     /// Builder: begin a pseudoelastic increment at the start.
     pub fn with_increment(mut self) -> Self {

@@ -97,6 +97,7 @@ pub(crate) fn run(
     });
     let frame_every = (n_steps / set.frames.max(1) as u64).max(1);
     let progress_every = (n_steps / 200).max(1);
+    crate::solver::contact_stage::begin_step(sim, step.contact, dt)?;
 
     let mut en = sim.energies;
     let mut balance_start: Option<f64> = None;
@@ -115,6 +116,7 @@ pub(crate) fn run(
             loads,
             fields,
             ws,
+            contact,
             ..
         } = sim;
         let dtv = if i == 0 && !state.velocity_half_step {
@@ -125,6 +127,9 @@ pub(crate) fn run(
         let sums = internal_forces(model, state, fields, ws, b1 > 0.0);
         let mut body_ext = std::mem::take(&mut fields.body_load);
         external_forces(model, state, loads, fields, &mut body_ext);
+        if let Some(c) = contact.as_mut() {
+            c.add_forces(&state.x, &mut fields.f_ext);
+        }
         // free nodes in parallel
         let mass = &ws.mass;
         let mask = &ws.mask;
@@ -333,6 +338,7 @@ pub(crate) fn run(
     en.strain_film = sums.film;
     en.strain_bar = sums.bar;
     en.load_potential = sim.load_potential();
+    en.contact = sim.contact.as_ref().map_or(0.0, |c| c.energy());
     sim.energies = en;
     let report = StepReport {
         name: step.name.clone(),
@@ -353,6 +359,7 @@ pub(crate) fn run(
         }),
         state_flips: 0,
         wall_s: wall.elapsed().as_secs_f64(),
+        contact: crate::solver::contact_stage::report(sim),
     };
     obs.on_frame(&Frame {
         step_index: index,

@@ -11,6 +11,7 @@
 //! ```
 
 pub mod assembly;
+pub mod contact_stage;
 pub mod explicit;
 pub mod relax;
 pub mod stable;
@@ -99,6 +100,9 @@ pub struct Energies {
     pub load_potential: f64,
     /// `kinetic + strain + viscous − external_work`: constant in an exact explicit integration.
     pub balance: f64,
+    /// Self-contact penalty energy at the end of the step (0 without contact); part of the
+    /// total potential. Explicit steps count the contact forces' work in `external_work`.
+    pub contact: f64,
 }
 
 impl Energies {
@@ -141,6 +145,9 @@ pub struct StepReport {
     pub state_flips: u64,
     /// Wall time, s.
     pub wall_s: f64,
+    /// Self-contact statistics (`None` without a contact stage), see
+    /// [`contact_stage::ContactReport`].
+    pub contact: Option<contact_stage::ContactReport>,
 }
 
 /// Scratch buffers of the solver (apart from the State; nothing here is physical state).
@@ -207,6 +214,8 @@ pub struct Simulation {
     pub energies: Energies,
     pub(crate) ws: Workspace,
     pub(crate) steps_run: usize,
+    /// Self-contact of the film ([`Simulation::enable_contact`]); `None` = no contact.
+    pub contact: Option<contact_stage::ContactStage>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -237,6 +246,7 @@ impl Simulation {
             energies: Energies::default(),
             ws,
             steps_run: 0,
+            contact: None,
         }
     }
 

@@ -58,6 +58,10 @@ fn update_masses(sim: &mut Simulation, factor: f64) {
         // a node without stiffness never moves (zero force); keep its mass finite
         *m = factor * r.max(1e-12 * rmax).max(1e-300);
     }
+    if let Some(c) = sim.contact.as_mut() {
+        // Δt = 1 and sanitised masses: cannot fail.
+        let _ = c.set_masses(&sim.ws.mass, 1.0);
+    }
 }
 
 /// Put constrained dofs on their targets at time `t`, project plane nodes, move prescribed body
@@ -140,11 +144,15 @@ fn residual(sim: &mut Simulation, body_r: &mut [([f64; 3], [f64; 3])]) -> IterSu
         loads,
         fields,
         ws,
+        contact,
         ..
     } = sim;
     let sums = internal_forces(model, state, fields, ws, false);
     let mut body_ext = std::mem::take(&mut fields.body_load);
     let applied2 = external_forces(model, state, loads, fields, &mut body_ext);
+    if let Some(c) = contact.as_mut() {
+        c.add_forces(&state.x, &mut fields.f_ext);
+    }
     let mask = &ws.mask;
     let f_int = &fields.f_int;
     let f_ext = &fields.f_ext;
@@ -259,6 +267,7 @@ pub(crate) fn run(
         });
     }
     sim.compile_masks();
+    crate::solver::contact_stage::begin_step(sim, step.contact, 1.0)?;
     let t0 = sim.state.time;
     let t_end = t0 + step.duration;
     let total_cap = set.max_iterations * set.increments as u64;
@@ -456,6 +465,7 @@ pub(crate) fn run(
     sim.energies.strain_film = sim.fields.tri.iter().map(|o| o.energy).sum();
     sim.energies.strain_bar = sim.fields.bar.iter().map(|o| o.energy).sum();
     sim.energies.load_potential = sim.load_potential();
+    sim.energies.contact = sim.contact.as_ref().map_or(0.0, |c| c.energy());
     let report = make_report(
         sim,
         step,
@@ -497,6 +507,7 @@ fn make_report(
         energy_balance_error: None,
         state_flips: flips,
         wall_s: wall.elapsed().as_secs_f64(),
+        contact: crate::solver::contact_stage::report(sim),
     }
 }
 

@@ -1,0 +1,227 @@
+//! Self-contact of the film as part of the solver's force stage (PHYSICS.md §8, issue 5).
+//!
+//! ```text
+//! sim.enable_contact(gap, ContactOptions::default())?;          // once, on the film triangles
+//! sim.run_step(&Step::quasi_static("press", 1.0, relax), obs)?;  // contact on (the default)
+//! sim.run_step(&step.with_contact(false), obs)?;                 // this step without contact
+//! let c = report.contact.unwrap();                               // pairs, penetration, time
+//! ```
+//!
+//! What the solver does with it:
+//! - **Forces.** Every force evaluation of a step with `Step::contact == true` adds the penalty
+//!   forces of [`crate::contact::SelfContact`] to `fields.f_ext` after the loads. They are not
+//!   applied loads: the relaxation's reference norm (applied loads + reactions) excludes them,
+//!   so contact cannot make a residual look small.
+//! - **Stiffness.** The default `Stiffness::MassScaled` rule `k = factor·m/Δt²` gets the masses
+//!   the method integrates with: the fictitious relaxation masses with `Δt = 1` in a
+//!   quasi-static step (refreshed whenever the relaxation recomputes them), the (scaled)
+//!   physical masses and the explicit `Δt` in an explicit step. Nodes without mass (tied to a
+//!   rigid body, fully constrained) are given the largest mass of the model, so they never
+//!   limit the stiffness of a pair (`k` takes the smallest nodal value).
+//! - **Energy.** `Energies::contact` is the penalty energy `Σ ½k(g−d)²` at the end of the step
+//!   (it is part of the total potential `strain + load_potential + contact`). In an explicit
+//!   step the contact forces are in `f_ext`, so their work is in `external_work` and the
+//!   balance stays `kinetic + strain + viscous − external_work`.
+//! - **Statistics.** `StepReport::contact` ([`ContactReport`]): evaluations, active pairs
+//!   (last and largest), deepest penetration over the step, list builds, time spent.
+
+use std::time::Duration;
+
+use serde::Serialize;
+
+use crate::contact::{ContactError, ContactOptions, ContactStats, SelfContact};
+use crate::error::{CoreError, Result};
+use crate::model::Model;
+use crate::solver::Simulation;
+
+/// Contact statistics of one step (in [`crate::StepReport::contact`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct ContactReport {
+    /// Contact was on in this step (`Step::contact`).
+    pub on: bool,
+    /// Contact evaluations (one per force evaluation).
+    pub evaluations: u64,
+    /// Active (force-carrying) pairs at the last evaluation.
+    pub active_pairs: usize,
+    /// Largest number of active pairs at any evaluation of the step.
+    pub max_active_pairs: usize,
+    /// Deepest penetration of the gap `max (gap − d)` over the step, m (> gap: through a face).
+    pub max_penetration: f64,
+    /// Penalty energy at the last evaluation, J.
+    pub energy: f64,
+    /// Candidate-list builds (broad phase runs) in the step.
+    pub list_builds: u64,
+    /// Wall time spent in contact (broad + narrow phase), s.
+    pub time_s: f64,
+}
+
+/// The contact stage of a [`Simulation`] (see the module docs).
+pub struct ContactStage {
+    contact: SelfContact,
+    /// Contact forces of the last evaluation (scratch, one per node).
+    forces: Vec<[f64; 3]>,
+    /// Masses handed to the stiffness rule (massless nodes replaced).
+    masses: Vec<f64>,
+    on: bool,
+    report: ContactReport,
+    time: Duration,
+    last: ContactStats,
+}
+
+impl std::fmt::Debug for ContactStage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ContactStage")
+            .field("contact", &self.contact)
+            .field("report", &self.report)
+            .finish()
+    }
+}
+
+/// A contact error as a core error naming the field.
+fn core_error(e: ContactError) -> CoreError {
+    let value = match &e {
+        ContactError::BadGap(g) => *g,
+        ContactError::BadOption { value, .. } => *value,
+        _ => f64::NAN,
+    };
+    CoreError::BadParameter {
+        field: format!("self-contact: {e}"),
+        value,
+        reason: "see the self-contact options (crates/contact ContactOptions)",
+    }
+}
+
+impl ContactStage {
+    /// A contact stage on the film triangles of `model` keeping them `gap` (m) apart.
+    pub fn new(model: &Model, gap: f64, options: ContactOptions) -> Result<Self> {
+        let contact = SelfContact::new(model.n_nodes(), &model.triangles.nodes, gap, options)
+            .map_err(core_error)?;
+        Ok(ContactStage {
+            contact,
+            forces: vec![[0.0; 3]; model.n_nodes()],
+            masses: vec![0.0; model.n_nodes()],
+            on: false,
+            report: ContactReport::default(),
+            time: Duration::ZERO,
+            last: ContactStats::default(),
+        })
+    }
+
+    /// The contact model (masks, options, candidate lists).
+    pub fn contact(&self) -> &SelfContact {
+        &self.contact
+    }
+
+    /// The contact model, mutable (e.g. `set_triangle_active`, `set_options`).
+    pub fn contact_mut(&mut self) -> &mut SelfContact {
+        &mut self.contact
+    }
+
+    /// Statistics of the last evaluation.
+    pub fn last_stats(&self) -> &ContactStats {
+        &self.last
+    }
+
+    /// Contact forces of the last evaluation, N per node (zero when contact was off).
+    pub fn forces(&self) -> &[[f64; 3]] {
+        &self.forces
+    }
+
+    /// Start of a step: on/off, and the masses and time step of the method.
+    pub(crate) fn begin_step(&mut self, on: bool, masses: &[f64], dt: f64) -> Result<()> {
+        self.on = on;
+        self.report = ContactReport {
+            on,
+            ..ContactReport::default()
+        };
+        self.time = Duration::ZERO;
+        self.last = ContactStats::default();
+        self.forces.iter_mut().for_each(|f| *f = [0.0; 3]);
+        self.set_masses(masses, dt)
+    }
+
+    /// New masses (the relaxation recomputes its fictitious masses now and then).
+    pub(crate) fn set_masses(&mut self, masses: &[f64], dt: f64) -> Result<()> {
+        let m_max = masses
+            .iter()
+            .copied()
+            .filter(|m| m.is_finite())
+            .fold(0.0f64, f64::max);
+        let fallback = if m_max > 0.0 { m_max } else { 1.0 };
+        for (o, &m) in self.masses.iter_mut().zip(masses) {
+            *o = if m.is_finite() && m > 0.0 {
+                m
+            } else {
+                fallback
+            };
+        }
+        self.contact
+            .set_nodal_masses(&self.masses, dt)
+            .map_err(core_error)
+    }
+
+    /// Adds the contact forces at `x` to `f_ext` (nothing when contact is off in this step).
+    /// A non-finite position is left to the method's divergence check (no force is added).
+    pub(crate) fn add_forces(&mut self, x: &[[f64; 3]], f_ext: &mut [[f64; 3]]) {
+        if !self.on {
+            return;
+        }
+        self.forces.iter_mut().for_each(|f| *f = [0.0; 3]);
+        let Ok(s) = self.contact.compute(x, &mut self.forces) else {
+            return;
+        };
+        for (fe, fc) in f_ext.iter_mut().zip(&self.forces) {
+            fe[0] += fc[0];
+            fe[1] += fc[1];
+            fe[2] += fc[2];
+        }
+        let r = &mut self.report;
+        r.evaluations += 1;
+        r.active_pairs = s.active_pairs();
+        r.max_active_pairs = r.max_active_pairs.max(s.active_pairs());
+        r.max_penetration = r.max_penetration.max(s.max_penetration);
+        r.energy = s.energy;
+        r.list_builds += s.list_rebuilt as u64;
+        self.time += s.broad_phase + s.narrow_phase;
+        r.time_s = self.time.as_secs_f64();
+        self.last = s;
+    }
+
+    /// Penalty energy of the last evaluation (0 when off).
+    pub(crate) fn energy(&self) -> f64 {
+        if self.on { self.last.energy } else { 0.0 }
+    }
+
+    /// The statistics of the step so far.
+    pub fn report(&self) -> ContactReport {
+        self.report
+    }
+}
+
+/// Helpers used by the methods.
+pub(crate) fn begin_step(sim: &mut Simulation, on: bool, dt: f64) -> Result<()> {
+    if let Some(c) = sim.contact.as_mut() {
+        c.begin_step(on, &sim.ws.mass, dt)?;
+    }
+    Ok(())
+}
+
+pub(crate) fn report(sim: &Simulation) -> Option<ContactReport> {
+    sim.contact.as_ref().map(|c| c.report())
+}
+
+impl Simulation {
+    /// Switch self-contact of the film on for the coming steps (each step can still turn it
+    /// off with `Step::with_contact(false)`): the film triangles are kept `gap` (m) apart.
+    /// The gap must be below about half the smallest triangle altitude (else the flat film is
+    /// in contact with itself). Replaces an earlier contact stage.
+    pub fn enable_contact(&mut self, gap: f64, options: ContactOptions) -> Result<()> {
+        self.contact = Some(ContactStage::new(&self.model, gap, options)?);
+        Ok(())
+    }
+
+    /// Remove the contact stage.
+    pub fn disable_contact(&mut self) {
+        self.contact = None;
+    }
+}
