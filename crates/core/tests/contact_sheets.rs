@@ -1,0 +1,344 @@
+//! Self-contact in the solver (issue 5, item 4): a pressurised sheet pushed onto a fixed
+//! sheet, a membrane strip folded flat onto itself by a moving edge, and a sheet sliding
+//! across another. Each run with contact ends with no intersecting pair of film triangles
+//! (the exact check `contact::count_intersections`), and the same run with contact off ends
+//! with intersections, so the check can fail.
+
+use cleft_core::contact::{ContactOptions, count_intersections};
+use cleft_core::materials::FilmLaw;
+use cleft_core::{
+    Amplitude, ExplicitSettings, ExternalLoad, FilmSection, Gravity, LoadContext, Model,
+    ModelBuilder, NoObserver, RelaxSettings, Simulation, Step, StepReport,
+};
+
+/// Isotropic film: E = 10 MPa, ν = 0.3, t = 0.1 mm, ρ = 1000 kg/m³ (E·t = 1 kN/m, 0.1 kg/m²).
+fn film() -> FilmSection {
+    FilmSection::new(FilmLaw::isotropic(1.0e7, 0.3), 1.0e-4, 1000.0)
+}
+
+/// Adds an `nx × ny` grid of cells `h` (alternating diagonals, counter-clockwise seen from
+/// +z) with nodes at `map(u, v)` and the reference shape `(u, v)·pre` (`pre < 1`: the sheet is
+/// prestretched by 1/pre). Returns the node ids (row-major, `(nx+1)·(ny+1)`) and the
+/// triangles.
+fn sheet(
+    b: &mut ModelBuilder,
+    nx: usize,
+    ny: usize,
+    h: f64,
+    pre: f64,
+    map: impl Fn(f64, f64) -> [f64; 3],
+) -> (Vec<u32>, Vec<[u32; 3]>) {
+    let f = b.add_film(film());
+    let mut ids = Vec::new();
+    let mut uv = Vec::new();
+    for j in 0..=ny {
+        for i in 0..=nx {
+            let (u, v) = (i as f64 * h, j as f64 * h);
+            ids.push(b.add_node(map(u, v)));
+            uv.push([u * pre, v * pre]);
+        }
+    }
+    let id = |i: usize, j: usize| j * (nx + 1) + i;
+    let mut tris = Vec::new();
+    for j in 0..ny {
+        for i in 0..nx {
+            let (a, bb, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            let local = if (i + j) % 2 == 0 {
+                [[a, bb, c], [a, c, d]]
+            } else {
+                [[a, bb, d], [bb, c, d]]
+            };
+            for t in local {
+                let nodes = t.map(|k| ids[k]);
+                b.add_triangle(nodes, t.map(|k| uv[k]), f);
+                tris.push(nodes);
+            }
+        }
+    }
+    (ids, tris)
+}
+
+/// Boundary nodes of a grid made by [`sheet`].
+fn boundary(ids: &[u32], nx: usize, ny: usize) -> Vec<u32> {
+    let mut out = Vec::new();
+    for j in 0..=ny {
+        for i in 0..=nx {
+            if i == 0 || j == 0 || i == nx || j == ny {
+                out.push(ids[j * (nx + 1) + i]);
+            }
+        }
+    }
+    out
+}
+
+/// A uniform follower pressure `p` on the listed triangles, pushing against their normal
+/// (`−p·a/3` on each corner, `a = ½(x₂ − x₁)×(x₃ − x₁)` the current area vector).
+struct Pressure {
+    p: f64,
+    tris: Vec<[u32; 3]>,
+}
+
+impl ExternalLoad for Pressure {
+    fn name(&self) -> &str {
+        "test pressure"
+    }
+    fn add_forces(
+        &mut self,
+        ctx: &LoadContext<'_>,
+        x: &[[f64; 3]],
+        f: &mut [[f64; 3]],
+        _body: &mut [cleft_core::BodyLoad],
+    ) {
+        let s = -self.p * ctx.factor / 6.0;
+        for t in &self.tris {
+            let [a, b, c] = t.map(|i| x[i as usize]);
+            let (u, v) = (
+                [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+                [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
+            );
+            let n = [
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ];
+            for &i in t {
+                for k in 0..3 {
+                    f[i as usize][k] += s * n[k];
+                }
+            }
+        }
+    }
+}
+
+/// Contact gap of every test: 1 cm, a quarter of the smallest triangle altitude (≈ 3.5 cm).
+const GAP: f64 = 0.01;
+
+fn intersections(sim: &Simulation) -> usize {
+    count_intersections(&sim.state.x, &sim.model.triangles.nodes)
+}
+
+fn relax_settings() -> RelaxSettings {
+    RelaxSettings {
+        increments: 4,
+        max_iterations: 100_000,
+        ..RelaxSettings::default()
+    }
+}
+
+/// The lower sheet (1.3 × 1.3 m, cells 0.1, z = 0, fully fixed) and a 1 × 1 m upper sheet
+/// (cells 0.125, prestretched 0.5 %, boundary 5 cm above) shifted in x by `shift`.
+fn two_sheets(shift: f64) -> (Model, Vec<u32>, Vec<u32>, Vec<[u32; 3]>) {
+    let mut b = ModelBuilder::new();
+    let (lower, _) = sheet(&mut b, 13, 13, 0.1, 1.0, |u, v| [u - 0.15, v - 0.15, 0.0]);
+    let (upper, upper_tris) = sheet(&mut b, 8, 8, 0.125, 1.0 / 1.005, |u, v| {
+        [u + shift, v, 0.05]
+    });
+    let frame = boundary(&upper, 8, 8);
+    (b.build().unwrap(), lower, frame, upper_tris)
+}
+
+/// Lowest z of the upper sheet's nodes.
+fn lowest(sim: &Simulation, upper_tris: &[[u32; 3]]) -> f64 {
+    upper_tris
+        .iter()
+        .flatten()
+        .map(|&i| sim.state.x[i as usize][2])
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Pressure 60 Pa ramped on the upper sheet, quasi-static.
+fn pressed(contact: bool) -> (Simulation, StepReport, f64) {
+    let (model, lower, frame, upper_tris) = two_sheets(0.0);
+    let mut sim = Simulation::new(model);
+    sim.constraints.fix_all(&lower, &sim.state);
+    sim.constraints.fix_all(&frame, &sim.state);
+    sim.add_load(
+        Box::new(Pressure {
+            p: 60.0,
+            tris: upper_tris.clone(),
+        }),
+        Amplitude::Linear {
+            t0: 0.0,
+            t1: 1.0,
+            a0: 0.0,
+            a1: 1.0,
+        },
+    );
+    sim.enable_contact(GAP, ContactOptions::default()).unwrap();
+    let step = Step::quasi_static("press", 1.0, relax_settings()).with_contact(contact);
+    let report = sim.run_step(&step, &mut NoObserver).unwrap();
+    let low = lowest(&sim, &upper_tris);
+    (sim, report, low)
+}
+
+#[test]
+fn pressurised_sheet_rests_on_a_fixed_sheet() {
+    // Without contact the sheet bulges through the lower one. Hencky's clamped circular
+    // membrane, centre sag w₀ = 0.662·a·(p a/(E t))^(1/3) (ν = 0.3), bounds the square's sag:
+    // between the inscribed circle (a = 0.5 m: 0.103 m) and the circumscribed one
+    // (a = 0.707 m: 0.163 m), for p = 60 Pa, E·t = 1 kN/m — far more than the 5 cm to the
+    // lower sheet.
+    let (off, r_off, low_off) = pressed(false);
+    assert!(r_off.converged);
+    let hencky = |a: f64| 0.662 * a * (60.0 * a / 1000.0f64).powf(1.0 / 3.0);
+    let sag = 0.05 - low_off;
+    assert!(
+        sag > 0.95 * hencky(0.5) && sag < hencky(0.5f64.sqrt()),
+        "sag without contact {sag} vs Hencky {} … {}",
+        hencky(0.5),
+        hencky(0.5f64.sqrt())
+    );
+    assert!(intersections(&off) > 0);
+    let c = r_off.contact.unwrap();
+    assert!(!c.on && c.evaluations == 0 && off.energies.contact == 0.0);
+
+    let (on, r_on, low_on) = pressed(true);
+    assert!(r_on.converged, "{r_on:?}");
+    assert_eq!(intersections(&on), 0);
+    // It rests on the lower sheet, within the gap (penalty penetration < gap).
+    assert!(
+        low_on > 0.0 && low_on < GAP,
+        "lowest z with contact {low_on}"
+    );
+    let c = r_on.contact.unwrap();
+    assert!(
+        c.on && c.active_pairs > 10 && c.max_penetration < GAP,
+        "{c:?}"
+    );
+    assert!(on.energies.contact > 0.0 && (on.energies.contact - c.energy).abs() == 0.0);
+}
+
+#[test]
+fn sheet_slides_across_another() {
+    // The pressed sheet's frame is then dragged 0.3 m along x (quasi-static, 6 increments):
+    // the sheet slides across the lower one (frictionless).
+    let run = |contact: bool| {
+        let (model, lower, frame, upper_tris) = two_sheets(0.0);
+        let mut sim = Simulation::new(model);
+        sim.constraints.fix_all(&lower, &sim.state);
+        sim.constraints.fix_all(&frame, &sim.state);
+        sim.add_load(
+            Box::new(Pressure {
+                p: 60.0,
+                tris: upper_tris.clone(),
+            }),
+            Amplitude::Linear {
+                t0: 0.0,
+                t1: 1.0,
+                a0: 0.0,
+                a1: 1.0,
+            },
+        );
+        sim.enable_contact(GAP, ContactOptions::default()).unwrap();
+        let press = Step::quasi_static("press", 1.0, relax_settings()).with_contact(contact);
+        sim.run_step(&press, &mut NoObserver).unwrap();
+        let x_before: f64 = upper_tris
+            .iter()
+            .flatten()
+            .map(|&i| sim.state.x[i as usize][0])
+            .sum();
+        let a = sim.constraints.add_amplitude(Amplitude::Linear {
+            t0: 1.0,
+            t1: 2.0,
+            a0: 0.0,
+            a1: 1.0,
+        });
+        sim.constraints.prescribe(&frame, 0, 0.3, a, &sim.state);
+        let slide = Step::quasi_static(
+            "slide",
+            1.0,
+            RelaxSettings {
+                increments: 6,
+                ..relax_settings()
+            },
+        )
+        .with_contact(contact);
+        let report = sim.run_step(&slide, &mut NoObserver).unwrap();
+        let x_after: f64 = upper_tris
+            .iter()
+            .flatten()
+            .map(|&i| sim.state.x[i as usize][0])
+            .sum();
+        let mean_shift = (x_after - x_before) / (3 * upper_tris.len()) as f64;
+        (
+            intersections(&sim),
+            report,
+            mean_shift,
+            lowest(&sim, &upper_tris),
+        )
+    };
+    let (n_off, _, _, low_off) = run(false);
+    assert!(n_off > 0 && low_off < -0.05, "{n_off} {low_off}");
+    let (n_on, r, shift, low) = run(true);
+    assert_eq!(n_on, 0);
+    assert!(r.converged);
+    // The whole sheet moved with its frame (0.3 m; the film follows within its stretch).
+    assert!((shift - 0.3).abs() < 0.03, "mean shift {shift}");
+    assert!(low > 0.0 && low < GAP, "lowest z {low}");
+    let c = r.contact.unwrap();
+    assert!(c.on && c.active_pairs > 10 && c.list_builds > 1, "{c:?}");
+}
+
+#[test]
+fn strip_folded_flat_onto_itself_by_a_moving_edge() {
+    // A 1 m × 0.2 m strip (cells 5 cm) lying on z = 0: its first half is held on the ground,
+    // its far edge is carried over the top (half circle of radius 0.35 m about x = 0.5) to
+    // x = 0.15, z = 3·gap, so the second half folds back over the first with 0.15 m of slack,
+    // which gravity drapes onto the first half (explicit dynamics, 0.6 s). Without contact it
+    // falls through the first half.
+    let run = |contact: bool| {
+        let mut b = ModelBuilder::new();
+        let (ids, _) = sheet(&mut b, 20, 4, 0.05, 1.0, |u, v| [u, v, 0.0]);
+        let model = b.build().unwrap();
+        let node = |i: usize, j: usize| ids[j * 21 + i];
+        let held: Vec<u32> = (0..=10)
+            .flat_map(|i| (0..=4).map(move |j| (i, j)))
+            .map(|(i, j)| node(i, j))
+            .collect();
+        let edge: Vec<u32> = (0..=4).map(|j| node(20, j)).collect();
+        let mut sim = Simulation::new(model);
+        sim.constraints.fix_all(&held, &sim.state);
+        // Edge path: x = 0.5 + R cos θ − …, piecewise linear in time through points of the
+        // arc, so x and z are two tables of the same times.
+        let n = 16;
+        let (mut tx, mut tz) = (Vec::new(), Vec::new());
+        for k in 0..=n {
+            let th = std::f64::consts::PI * k as f64 / n as f64;
+            let t = 0.3 * k as f64 / n as f64;
+            // From (1, 0) over the top to (0.15, 3·gap): centre (0.575, 0), radius 0.425,
+            // then lowered onto the end height.
+            let x = 0.575 + 0.425 * th.cos();
+            let z = 0.425 * th.sin() + 3.0 * GAP * (k as f64 / n as f64);
+            tx.push([t, x - 1.0]);
+            tz.push([t, z]);
+        }
+        let ax = sim.constraints.add_amplitude(Amplitude::Table(tx));
+        let az = sim.constraints.add_amplitude(Amplitude::Table(tz));
+        sim.constraints.prescribe(&edge, 0, 1.0, ax, &sim.state);
+        sim.constraints.prescribe(&edge, 2, 1.0, az, &sim.state);
+        sim.constraints.fix(&edge, [false, true, false], &sim.state);
+        sim.add_load(Box::new(Gravity::default()), Amplitude::Constant(1.0));
+        sim.enable_contact(GAP, ContactOptions::default()).unwrap();
+        let step = Step::explicit("fold", 0.6, ExplicitSettings::default()).with_contact(contact);
+        let report = sim.run_step(&step, &mut NoObserver).unwrap();
+        let free: Vec<u32> = (12..20)
+            .flat_map(|i| (0..=4).map(move |j| (i, j)))
+            .map(|(i, j)| node(i, j))
+            .collect();
+        let low = free
+            .iter()
+            .map(|&i| sim.state.x[i as usize][2])
+            .fold(f64::INFINITY, f64::min);
+        let x_edge = sim.state.x[edge[0] as usize][0];
+        (intersections(&sim), report, low, x_edge)
+    };
+    let (n_off, _, low_off, _) = run(false);
+    assert!(n_off > 0 && low_off < -0.02, "{n_off} {low_off}");
+    let (n_on, r, low, x_edge) = run(true);
+    assert!((x_edge - 0.15).abs() < 1e-9, "edge ended at x = {x_edge}");
+    assert_eq!(n_on, 0, "lowest z of the folded half {low}");
+    // The folded half lies on the first one: above it, within a few gaps.
+    assert!(low > 0.0 && low < 3.0 * GAP, "lowest z {low}");
+    let c = r.contact.unwrap();
+    assert!(c.on && c.max_active_pairs > 10, "{c:?}");
+}
