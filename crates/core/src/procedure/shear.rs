@@ -18,13 +18,19 @@
 //!
 //! Pseudoelastic increments (SF420): each loading ramp is split into `increments` equal
 //! sub-steps, and a new strain increment is started in every element at the start of each but
-//! the first (PHYSICS.md §4.5).
+//! the first (PHYSICS.md §4.5). So with `m` increments, increment `i` is applied at
+//! `t_{i−1} = (i−1)·t_L/m` with the strain `ε(t_i) − ε(t_{i−1})` of the solved field, and the
+//! quasi-static method solves equilibrium at every `t_i` with that history; the end-of-ramp force
+//! is observed at `t_L`, where increment `i` has the compliance `D0 + g2·ΔD((t_L − t_{i−1})/(a_T·a_σ))`.
+//! The increments combine as the reference's separate analyses by default
+//! ([`ShearConfig::sf420`]; `docs/VALIDATION.md`, SF420 section, compares both definitions).
 
 use std::collections::BTreeMap;
 
 use crate::amplitude::Amplitude;
 use crate::error::{CoreError, Result};
-use crate::materials::{FilmLaw, FilmState};
+use crate::materials::sf420::Superposition;
+use crate::materials::{FilmLaw, FilmState, Sf420Film};
 use crate::model::{FilmSection, Model, ModelBuilder};
 use crate::observer::{Frame, Observer, Observers};
 use crate::procedure::step::{ExplicitSettings, RelaxSettings, Step};
@@ -211,17 +217,35 @@ impl ShearConfig {
         }
     }
 
-    /// An SF420 test from `data/sf420_shear_tests.csv`.
+    /// An SF420 test from `data/sf420_shear_tests.csv`, with the increments combined as the
+    /// reference work did ([`Superposition::Separate`]: each increment its own pseudoelastic
+    /// analysis, stresses summed). This is the definition behind the REFERENCE.md forces of
+    /// test b (16.445 / 18.970 / 20.117 N); see [`ShearConfig::sf420_with`] for the other.
     pub fn sf420(
         test: &Sf420Test,
         increments: usize,
         triangles: usize,
         method: ShearMethod,
     ) -> Self {
+        Self::sf420_with(test, increments, triangles, method, Superposition::Separate)
+    }
+
+    /// An SF420 test with a chosen [`Superposition`] ([`Superposition::Coupled`]: PHYSICS.md
+    /// §4.5 as written, one `g2`/`a_σ` from the total stress per element, which converges to the
+    /// Schapery integral as the increments get finer).
+    pub fn sf420_with(
+        test: &Sf420Test,
+        increments: usize,
+        triangles: usize,
+        method: ShearMethod,
+        superposition: Superposition,
+    ) -> Self {
         ShearConfig {
             length: wong_pellegrino::LENGTH,
             height: wong_pellegrino::HEIGHT,
-            law: FilmLaw::sf420(test.temperature_k),
+            law: FilmLaw::Sf420(Box::new(
+                Sf420Film::new(test.temperature_k).with_superposition(superposition),
+            )),
             thickness: sf420::THICKNESS,
             density: sf420::DENSITY,
             machine_along_x: test.direction == 'M',

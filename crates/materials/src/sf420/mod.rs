@@ -15,5 +15,5 @@ pub mod report;
 pub mod shift;
 
 pub use prony::{Prony, PronyError};
-pub use pseudoelastic::Sf420Film;
+pub use pseudoelastic::{Sf420Film, Superposition};
 pub use report::{Sf420Report, sf420_pseudoelastic};

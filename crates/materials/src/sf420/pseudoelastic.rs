@@ -38,6 +38,21 @@
 //! If `h(h(0)) > 0` (possible only for non-proportional histories where σ_eff is not monotone in
 //! x), `x = h(0)` is used.
 //!
+//! **Two definitions of the superposition** ([`Superposition`]). The above is
+//! [`Superposition::Coupled`] (PHYSICS.md §4.5 as written: one `g2`, `a_σ` per element from the
+//! current total stress, wrinkling on the superposed stress). The reference work instead
+//! "evaluated each increment in a separate analysis": increment `k` is a pseudoelastic film of
+//! its own, loaded by `Δε_k` alone, wrinkled by Kang–Im on `Δε_k` alone and with `g2`, `a_σ`
+//! from *its own* stress `σ_k = Ê^{p,k}(x_k)·Δε_k` (a scalar fixed point per increment); the
+//! stresses are then summed, `σ(t) = Σ_k σ_k`. That is [`Superposition::Separate`]. The two agree
+//! for one increment and below σ0; above σ0 they differ because `x` of the sum is not the sum of
+//! the `x_k`: with `m` equal increments each `σ_k ≈ σ/m` falls below σ0, so the separate split
+//! loses the stress nonlinearity and stiffens by far more than the shorter intervals alone would.
+//! A sum of separately wrinkled (uniaxial, non-negative) stresses is positive semi-definite, so
+//! the no-compression rule holds. Its state: slack if every increment is slack, taut if any is
+//! taut, else wrinkled; its angle is the major principal direction of the sum (the common
+//! tension direction when the increments are proportional).
+//!
 //! History convention ([`StrainHistory`]): increment `k` starts at `start_time[k]` with total
 //! strain `start_strain[k]` and ends at `start_strain[k+1]` (the last one, still open, at the
 //! current strain), so `Δε_k = end − start_strain[k]`; `count == 0` means one increment equal to
@@ -47,8 +62,11 @@ use super::compliance::{D0_PER_MPA, pseudoelastic_compliance, unit_stiffness};
 use super::prony::Prony;
 use super::shift::{Nonlinearity, a_t, sigma_eff, sigma0};
 use crate::criterion::WrinklingCriterion;
-use crate::law::{LawInput, MAX_INCREMENTS, MembraneLaw, MembraneResponse, StrainHistory, Voigt};
+use crate::law::{
+    FilmState, LawInput, MAX_INCREMENTS, MembraneLaw, MembraneResponse, StrainHistory, Voigt,
+};
 use crate::orthotropic::Orthotropic;
+use crate::principal::principal_stress;
 use crate::response::orthotropic_response;
 
 /// Absolute tolerance on the excess stress x of the fixed point, MPa.
@@ -60,6 +78,18 @@ pub const MAX_FIXED_POINT_ITERATIONS: usize = 100;
 /// Pa per MPa: the law takes strain and returns Pa; inside it works in MPa.
 const PA_PER_MPA: f64 = 1e6;
 
+/// How the increments of a history are combined (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Superposition {
+    /// PHYSICS.md §4.5 as written: `σ = wrinkle(Σ_k Ê^{p,k}(x)·Δε_k)` with one `x` from the
+    /// current total stress. Converges to the Schapery integral as the increments get finer.
+    #[default]
+    Coupled,
+    /// The reference work's "each increment in a separate analysis": `σ = Σ_k wrinkle(Ê^{p,k}(x_k)·
+    /// Δε_k)`, `x_k` from the increment's own stress.
+    Separate,
+}
+
 /// StratoFilm 420 as a pseudoelastic, wrinkling film at a fixed temperature.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sf420Film {
@@ -67,6 +97,8 @@ pub struct Sf420Film {
     pub temperature_k: f64,
     /// Wrinkling criterion (mixed by default).
     pub criterion: WrinklingCriterion,
+    /// How increments combine ([`Superposition::Coupled`] by default).
+    pub superposition: Superposition,
     a_t: f64,
     sigma0: f64,
     unit: Orthotropic,
@@ -125,11 +157,18 @@ impl Sf420Film {
         Self {
             temperature_k,
             criterion,
+            superposition: Superposition::Coupled,
             a_t: a_t(temperature_k),
             sigma0: sigma0(temperature_k),
             unit: unit_stiffness(temperature_k),
             prony: Prony::sf420(),
         }
+    }
+
+    /// The same film with another [`Superposition`].
+    pub fn with_superposition(mut self, superposition: Superposition) -> Self {
+        self.superposition = superposition;
+        self
     }
 
     /// The instantaneous (stiffest, `D11 = D0`) orthotropic stiffness, Pa: bounds the wave
@@ -164,6 +203,9 @@ impl Sf420Film {
     fn solve(&self, input: &LawInput<'_>) -> (MembraneResponse, f64, usize) {
         let inc = Increments::from(&input.strain, input.history);
         let t = input.time;
+        if self.superposition == Superposition::Separate && inc.n > 1 {
+            return self.solve_separate(&inc, t);
+        }
         // With one increment the response of ε/D11 is the response of ε scaled by 1/D11.
         let single =
             (inc.n == 1).then(|| orthotropic_response(&self.unit, self.criterion, &inc.strain[0]));
@@ -206,6 +248,79 @@ impl Sf420Film {
         }
         let (best, n) = illinois(eval, lo, hi);
         (best.response, best.x, n + 2)
+    }
+}
+
+impl Sf420Film {
+    /// [`Superposition::Separate`]: each increment wrinkled on its own strain, with its own
+    /// scalar fixed point `x_k = max(0, σ_eff(r_k)/D11_k(x_k) − σ0)` (`r_k` the unit-stiffness
+    /// response of `Δε_k`, exact by homogeneity), then summed. Returns the largest `x_k` and the
+    /// total number of `h` evaluations. One Kang–Im search per increment, none in the iterations.
+    fn solve_separate(&self, inc: &Increments, t: f64) -> (MembraneResponse, f64, usize) {
+        let mut stress = [0.0; 3];
+        let (mut taut, mut wrinkled) = (false, false);
+        let (mut x_max, mut evals) = (0.0f64, 0usize);
+        for k in 0..inc.n {
+            let r = orthotropic_response(&self.unit, self.criterion, &inc.strain[k]);
+            match r.state {
+                FilmState::Slack => continue,
+                FilmState::Taut => taut = true,
+                FilmState::Wrinkled => wrinkled = true,
+            }
+            let se = sigma_eff(&r.stress);
+            let elapsed = t - inc.start[k];
+            let eval = |x: f64| -> Trial {
+                let d = self.d11(&Nonlinearity::at_excess(x), elapsed);
+                Trial {
+                    x,
+                    h: (se / d - self.sigma0).max(0.0) - x,
+                    response: MembraneResponse {
+                        stress: r.stress.map(|v| v / d),
+                        ..r
+                    },
+                }
+            };
+            let lo = eval(0.0);
+            let (best, n) = if lo.h <= 0.0 {
+                (lo, 1)
+            } else {
+                let hi = eval(lo.h);
+                if hi.h >= 0.0 {
+                    (hi, 2)
+                } else {
+                    let (b, n) = illinois(eval, lo, hi);
+                    (b, n + 2)
+                }
+            };
+            evals += n;
+            x_max = x_max.max(best.x);
+            for j in 0..3 {
+                stress[j] += best.response.stress[j];
+            }
+        }
+        let state = if taut {
+            FilmState::Taut
+        } else if wrinkled {
+            FilmState::Wrinkled
+        } else {
+            FilmState::Slack
+        };
+        let wrinkle_angle = if state == FilmState::Slack {
+            0.0
+        } else {
+            principal_stress(&stress)
+                .angle
+                .rem_euclid(std::f64::consts::PI)
+        };
+        (
+            MembraneResponse {
+                stress,
+                state,
+                wrinkle_angle,
+            },
+            x_max,
+            evals.max(1),
+        )
     }
 }
 
