@@ -50,5 +50,5 @@ pub use intersect::{
     count_intersections, degenerate_triangles, intersections, triangles_intersect,
 };
 pub use options::{ContactOptions, Stiffness};
-pub use self_contact::{ContactStats, SelfContact};
+pub use self_contact::{CandidatePairs, ContactStats, SelfContact};
 pub use topology::validate_mesh;

@@ -54,6 +54,28 @@ type P = [f64; 3];
 /// results are combined, does not depend on the number of threads.
 const CHUNK: usize = 1024;
 
+/// Meshes with fewer nodes than this run every loop on the calling thread. Handing work to
+/// the rayon pool from outside it costs a thread wake-up and a blocking wait (≈ 10 µs, far
+/// more on a loaded machine) per loop, which for a few hundred nodes is more than the work
+/// itself (measured: a 136-triangle balloon sector ran 4.4× slower with parallel contact
+/// loops than without contact). The chunks are the same either way, so are the bits.
+const SEQUENTIAL_BELOW: usize = 4 * CHUNK;
+
+/// `for_each` over the sequential or the parallel form of the same iterator (same items).
+macro_rules! for_each_split {
+    ($small:expr, $seq:expr, $par:expr, $body:expr) => {{
+        if $small {
+            $seq.for_each($body)
+        } else {
+            $par.for_each($body)
+        }
+    }};
+}
+
+/// Candidate pairs as listed by [`SelfContact::candidates`]: `(vertex, triangle)` and
+/// `(edge, edge)` by their node pairs.
+pub type CandidatePairs = (Vec<(u32, u32)>, Vec<([u32; 2], [u32; 2])>);
+
 /// What one [`SelfContact::compute`] call found and how long it took.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ContactStats {
@@ -144,7 +166,13 @@ impl Tree {
     /// Writes the leaf boxes in `updates` into the tree: first call builds it; later calls
     /// update in place + parallel refit, or rebuild when the SAH cost grew past `ratio`
     /// or `force_rebuild`. Returns whether it was rebuilt.
-    fn update(&mut self, ws: &mut BvhWorkspace, ratio: f64, force_rebuild: bool) -> bool {
+    fn update(
+        &mut self,
+        ws: &mut BvhWorkspace,
+        ratio: f64,
+        force_rebuild: bool,
+        small: bool,
+    ) -> bool {
         if self.updates.is_empty() {
             return false;
         }
@@ -155,9 +183,16 @@ impl Tree {
             self.built = true;
             return true;
         }
-        self.bvh
-            .insert_or_update_batch_partially_parallel(&self.updates, &mut self.statuses);
-        self.bvh.refit_parallel(ws);
+        if small {
+            for &(aabb, leaf, margin) in &self.updates {
+                self.bvh.insert_or_update_partially(aabb, leaf, margin);
+            }
+            self.bvh.refit(ws);
+        } else {
+            self.bvh
+                .insert_or_update_batch_partially_parallel(&self.updates, &mut self.statuses);
+            self.bvh.refit_parallel(ws);
+        }
         let cost = sah_cost(&self.bvh);
         if force_rebuild || cost > ratio * self.sah_ref {
             self.bvh.rebuild(ws, BvhBuildStrategy::Binned);
@@ -516,30 +551,35 @@ impl SelfContact {
         // 1. Skin check: largest squared displacement since the list was built (an infinite
         //    value flags a non-finite position, looked up only then).
         let margin = self.margin();
-        let worst = positions
-            .par_chunks(CHUNK)
-            .zip(self.x_ref.par_chunks(CHUNK))
-            .map(|(xs, x0s)| {
-                let mut m = 0.0f64;
-                for (x, x0) in xs.iter().zip(x0s) {
-                    let d2 =
-                        (x[0] - x0[0]).powi(2) + (x[1] - x0[1]).powi(2) + (x[2] - x0[2]).powi(2);
-                    m = if d2.is_finite() {
-                        m.max(d2)
-                    } else {
-                        f64::INFINITY
-                    };
-                }
-                m
-            })
-            .reduce(|| 0.0, f64::max);
-        if !worst.is_finite() {
-            if let Some(node) = positions
+        let small = n < SEQUENTIAL_BELOW;
+        let skin = |(xs, x0s): (&[P], &[P])| {
+            let mut m = 0.0f64;
+            for (x, x0) in xs.iter().zip(x0s) {
+                let d2 = (x[0] - x0[0]).powi(2) + (x[1] - x0[1]).powi(2) + (x[2] - x0[2]).powi(2);
+                m = if d2.is_finite() {
+                    m.max(d2)
+                } else {
+                    f64::INFINITY
+                };
+            }
+            m
+        };
+        // f64::max is associative and commutative: the same result for any split.
+        let worst = if small {
+            skin((positions, &self.x_ref))
+        } else {
+            positions
+                .par_chunks(CHUNK)
+                .zip(self.x_ref.par_chunks(CHUNK))
+                .map(skin)
+                .reduce(|| 0.0, f64::max)
+        };
+        if !worst.is_finite()
+            && let Some(node) = positions
                 .iter()
                 .position(|p| p.iter().any(|x| !x.is_finite()))
-            {
-                return Err(ContactError::NonFinitePosition { node });
-            }
+        {
+            return Err(ContactError::NonFinitePosition { node });
         }
         // Bend weights of the edges (edge–edge pairs exist only between bent edges); an edge
         // that was not eligible at the last list build but is bent now forces a new list.
@@ -548,10 +588,15 @@ impl SelfContact {
             if self.list_valid {
                 let (elig, bend) = (&self.edge_eligible, &self.edge_bend);
                 let edge_on = &self.masks.edge_on;
-                let stale = (0..bend.len())
-                    .into_par_iter()
-                    .with_min_len(CHUNK)
-                    .any(|e| bend[e] > 0.0 && edge_on[e] && !elig[e]);
+                let bent_late = |e: usize| bend[e] > 0.0 && edge_on[e] && !elig[e];
+                let stale = if small {
+                    (0..bend.len()).any(bent_late)
+                } else {
+                    (0..bend.len())
+                        .into_par_iter()
+                        .with_min_len(CHUNK)
+                        .any(bent_late)
+                };
                 if stale {
                     self.list_valid = false;
                 }
@@ -648,14 +693,15 @@ impl SelfContact {
         });
         self.edge_tree.built = false;
         let force = self.list_builds_since_bvh_rebuild + 1 >= self.opts.bvh_rebuild_every;
+        let small = self.n_nodes < SEQUENTIAL_BELOW;
         let ratio = self.opts.bvh_rebuild_ratio;
         let mut rebuilt = false;
         if self.opts.vertex_triangle {
-            rebuilt |= self.tri_tree.update(&mut self.ws, ratio, force);
+            rebuilt |= self.tri_tree.update(&mut self.ws, ratio, force, small);
         }
         if self.opts.edge_edge {
             // Always built afresh (over the eligible edges): not counted as a BVH rebuild.
-            self.edge_tree.update(&mut self.ws, ratio, force);
+            self.edge_tree.update(&mut self.ws, ratio, force, small);
         }
         if rebuilt {
             self.bvh_rebuilds += 1;
@@ -679,11 +725,17 @@ impl SelfContact {
             let bvh = &self.tri_tree.bvh;
             let tri_active = &self.tri_active;
             let old = &self.vt_old_chunks[..old_n.min(nchunks)];
-            verts
-                .par_chunks(CHUNK)
-                .zip(self.vt_chunks[..nchunks].par_iter_mut())
-                .enumerate()
-                .for_each(|(ci, (vs, out))| {
+            for_each_split!(
+                small,
+                verts
+                    .chunks(CHUNK)
+                    .zip(self.vt_chunks[..nchunks].iter_mut())
+                    .enumerate(),
+                verts
+                    .par_chunks(CHUNK)
+                    .zip(self.vt_chunks[..nchunks].par_iter_mut())
+                    .enumerate(),
+                |(ci, (vs, out)): (usize, (&[u32], &mut Vec<VtCand>))| {
                     out.clear();
                     for &v in vs {
                         let p = Vector::from_array(positions[v as usize]);
@@ -717,7 +769,8 @@ impl SelfContact {
                             }
                         }
                     }
-                });
+                }
+            );
             self.vt_nchunks = nchunks;
         }
 
@@ -731,10 +784,15 @@ impl SelfContact {
             }
             let bvh = &self.edge_tree.bvh;
             let eligible = &self.eligible_edges;
-            elist
-                .par_chunks(CHUNK)
-                .zip(self.ee_chunks[..nchunks].par_iter_mut())
-                .for_each(|(es, out)| {
+            for_each_split!(
+                small,
+                elist
+                    .chunks(CHUNK)
+                    .zip(self.ee_chunks[..nchunks].iter_mut()),
+                elist
+                    .par_chunks(CHUNK)
+                    .zip(self.ee_chunks[..nchunks].par_iter_mut()),
+                |(es, out): (&[u32], &mut Vec<EeCand>)| {
                     out.clear();
                     for &ea in es {
                         let e = edges[ea as usize];
@@ -767,7 +825,8 @@ impl SelfContact {
                         }
                         out[start..].sort_unstable();
                     }
-                });
+                }
+            );
             for c in &self.ee_chunks[..nchunks] {
                 self.ee.extend_from_slice(c);
             }
@@ -794,12 +853,18 @@ impl SelfContact {
 
         // Vertex–triangle, in chunks that start at a vertex's first candidate, so each
         // vertex's candidates are classified together (feature ownership, module docs).
-        let tt0 = Instant::now();
-        self.vt_chunks[..nvt]
-            .par_iter_mut()
-            .zip(act_vt.par_iter_mut())
-            .zip(self.cls_chunks[..nvt].par_iter_mut())
-            .for_each(|((cands, out), cls)| {
+        let small = self.n_nodes < SEQUENTIAL_BELOW;
+        for_each_split!(
+            small,
+            self.vt_chunks[..nvt]
+                .iter_mut()
+                .zip(act_vt.iter_mut())
+                .zip(self.cls_chunks[..nvt].iter_mut()),
+            self.vt_chunks[..nvt]
+                .par_iter_mut()
+                .zip(act_vt.par_iter_mut())
+                .zip(self.cls_chunks[..nvt].par_iter_mut()),
+            |((cands, out), cls): ((&mut Vec<VtCand>, &mut Vec<Active>), &mut Vec<Cls>)| {
                 out.clear();
                 let mut g0 = 0;
                 while g0 < cands.len() {
@@ -821,19 +886,24 @@ impl SelfContact {
                     );
                     g0 = g1;
                 }
-            });
+            }
+        );
 
-        let tt1 = Instant::now();
         if self.ee_act_chunks.len() < nee {
             self.ee_act_chunks.resize_with(nee, Vec::new);
         }
         let bend = &self.edge_bend;
         let edge_tris = &self.edge_tris;
         let edge_flip = &self.edge_flip;
-        self.ee
-            .par_chunks(CHUNK)
-            .zip(self.ee_act_chunks[..nee].par_iter_mut())
-            .for_each(|(cands, out)| {
+        for_each_split!(
+            small,
+            self.ee
+                .chunks(CHUNK)
+                .zip(self.ee_act_chunks[..nee].iter_mut()),
+            self.ee
+                .par_chunks(CHUNK)
+                .zip(self.ee_act_chunks[..nee].par_iter_mut()),
+            |(cands, out): (&[EeCand], &mut Vec<ActiveEe>)| {
                 out.clear();
                 for c in cands {
                     let (be, bf) = (bend[c.a as usize], bend[c.b as usize]);
@@ -905,9 +975,9 @@ impl SelfContact {
                     }
                     out.push(a);
                 }
-            });
+            }
+        );
 
-        let tt2 = Instant::now();
         // 4. Sequential accumulation in list order: deterministic.
         for chunk in &self.act_chunks[..nvt] {
             for a in chunk {
@@ -935,17 +1005,6 @@ impl SelfContact {
             }
             stats.edge_edge_pairs += chunk.len();
         }
-        if std::env::var_os("CONTACT_PROFILE").is_some() {
-            let nv: usize = self.vt_chunks[..nvt].iter().map(Vec::len).sum();
-            eprintln!(
-                "vt {} cands {:.2} ms, ee {} cands {:.2} ms, acc {:.2} ms",
-                nv,
-                (tt1 - tt0).as_secs_f64() * 1e3,
-                self.ee.len(),
-                (tt2 - tt1).as_secs_f64() * 1e3,
-                tt2.elapsed().as_secs_f64() * 1e3
-            );
-        }
     }
 
     /// Number of candidate pairs in the current Verlet list (both kinds).
@@ -959,7 +1018,7 @@ impl SelfContact {
 
     /// The current candidate pairs (for tests and diagnostics): vertex–triangle as
     /// `(vertex, triangle)` and edge–edge as pairs of node pairs, both sorted.
-    pub fn candidates(&self) -> (Vec<(u32, u32)>, Vec<([u32; 2], [u32; 2])>) {
+    pub fn candidates(&self) -> CandidatePairs {
         let vt = self.vt_chunks[..self.vt_nchunks]
             .iter()
             .flatten()
@@ -984,7 +1043,11 @@ fn fill_parallel<T: Send + Copy, F: Fn(usize) -> T + Sync>(buf: &mut Vec<T>, n: 
         }
         buf.resize(n, f(0));
     }
-    buf.par_iter_mut().enumerate().for_each(|(i, x)| *x = f(i));
+    if n < SEQUENTIAL_BELOW {
+        buf.iter_mut().enumerate().for_each(|(i, x)| *x = f(i));
+    } else {
+        buf.par_iter_mut().enumerate().for_each(|(i, x)| *x = f(i));
+    }
 }
 
 /// The closest feature of a triangle to a vertex (module docs, "feature ownership").

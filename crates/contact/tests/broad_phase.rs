@@ -17,7 +17,7 @@ fn v(p: P) -> Vector {
 
 /// Brute force over all vertex–triangle and edge–edge pairs sharing no node: those closer
 /// than `r`.
-fn brute(pos: &[P], tris: &[[u32; 3]], r: f64) -> (Vec<(u32, u32)>, Vec<([u32; 2], [u32; 2])>) {
+fn brute(pos: &[P], tris: &[[u32; 3]], r: f64) -> cleft_contact::CandidatePairs {
     let mut vt = Vec::new();
     for (i, p) in pos.iter().enumerate() {
         for (t, tri) in tris.iter().enumerate() {

@@ -43,7 +43,7 @@ fn run(contact_on: bool) -> Run {
             }
         }
     }
-    springs.sort_by(|p, q| (p.0, p.1).cmp(&(q.0, q.1)));
+    springs.sort_by_key(|p| (p.0, p.1));
     springs.dedup_by(|p, q| p.0 == q.0 && p.1 == q.1);
 
     let m = 1e-3; // kg per node
