@@ -138,12 +138,19 @@ pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
         }
     };
     let mut recorder = match &a.out {
-        Some(dir) => Some(RecordObserver::create(
-            dir,
-            "cleft-test",
-            &start.balloon.model,
-            RecordOptions::default(),
-        )?),
+        Some(dir) => {
+            // VTU frames are ~1 kB per triangle each: keep one in ten (the MCAP keeps them all).
+            let opts = RecordOptions {
+                vtu_every: 10,
+                ..RecordOptions::default()
+            };
+            Some(RecordObserver::create(
+                dir,
+                "cleft-test",
+                &start.balloon.model,
+                opts,
+            )?)
+        }
         None => None,
     };
     let result = {

@@ -9,9 +9,10 @@
 //!    of one third of the equatorial tendon radius from the axis, on the crown line of lobe 0: the
 //!    node nearest to that point and its one-ring neighbours (the nodes sharing a triangle with
 //!    it), so the reaction is spread over a small patch rather than one node. The bottom fitting is
-//!    released (six free degrees of freedom), the pressure is switched off on all film and disc
-//!    triangles whose centroid lies below the height of `F` (region Ω1), `Δp(z)` stays above it
-//!    (Ω2), and the hull relaxes to equilibrium: it tilts about `F` and a cleft forms.
+//!    released (six free degrees of freedom), the pressure is switched off on the film triangles
+//!    whose centroid lies below the height of `F` when the step starts and on the bottom disc
+//!    (region Ω1, a fixed set of elements), `Δp(z)` stays on the rest (Ω2), and the hull relaxes
+//!    to equilibrium: it tilts about `F` and a cleft forms.
 //! 2. **Release.** The bottom fitting is fixed where it now is, `F` is released, `Δp(z)` acts on the
 //!    whole hull again, and the hull relaxes. The relaxation is repeated from rest at constant load
 //!    (sub-steps; the quasi-static analogue of the reference's sub-steps of decreasing damping)
@@ -176,6 +177,9 @@ pub struct CleftTestSummary {
     pub delta_total_potential_j: f64,
     /// Distance the bottom fitting centre moved from its symmetric position, m.
     pub bottom_fitting_shift_m: f64,
+    /// Horizontal distance the free bottom fitting had moved at the end of the seeding step, m
+    /// (how far the seed broke the symmetry).
+    pub seed_lateral_shift_m: f64,
     /// Tendon force at the equator on the seam opposite the cleft, N.
     pub tendon_force_away_n: f64,
     /// Largest and smallest tendon force anywhere, N.
@@ -308,12 +312,7 @@ fn run(
     let t0 = Instant::now();
     let report = match sim.run_step(&step, observer) {
         Ok(r) => r,
-        Err(CoreError::NotConverged { residual, .. }) => StepReport {
-            name: name.into(),
-            converged: false,
-            residual: Some(residual),
-            ..Default::default()
-        },
+        Err(CoreError::NotConverged { report, .. }) => *report,
         Err(e) => return Err(e),
     };
     sim.evaluate();
@@ -464,6 +463,33 @@ pub fn seed_patch(
     (f, patch)
 }
 
+/// The pressure of step 1: `Δp(z)` on Ω2 only. Ω1 is fixed as a set of elements when the step
+/// starts — the film triangles whose centroid lies below the height of `F`, and the bottom
+/// fitting disc — rather than re-evaluated from the moving centroids, which would switch the
+/// load of the triangles at the boundary on and off as they move (a discontinuous load, on
+/// which the relaxation chatters instead of converging).
+fn region_two_pressure(
+    b: &Balloon,
+    sim: &Simulation,
+    cfg: &CleftTestConfig,
+    z_f: f64,
+) -> HydrostaticPressure {
+    let x = &sim.state.x;
+    let omega1: Vec<u32> = b
+        .mesh
+        .triangles
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| {
+            (x[t[0] as usize][2] + x[t[1] as usize][2] + x[t[2] as usize][2]) / 3.0 < z_f
+        })
+        .map(|(e, _)| e as u32)
+        .collect();
+    let mut p = pressure_load(b, cfg.dp_bottom, cfg.gradient).without_triangles(&omega1);
+    p.discs.retain(|(body, _)| *body != b.bottom);
+    p
+}
+
 fn body_position(sim: &Simulation, body: usize) -> [f64; 3] {
     sim.state.bodies[body].position
 }
@@ -583,6 +609,7 @@ pub fn cleft_from_symmetric(
         })
         .collect();
     let mut converged = steps.iter().all(|s| s.converged);
+    let mut seed_lateral = 0.0;
 
     if converged {
         // Step 1: seed the cleft.
@@ -592,9 +619,10 @@ pub fn cleft_from_symmetric(
         sim.constraints.release_body(b.bottom);
         *sim.constraints.body_mut(b.bottom) = BodyConstraint::free();
         sim.constraints.fix_all(&patch, &sim.state);
-        sim.loads[pressure].load =
-            Box::new(pressure_load(b, cfg.dp_bottom, cfg.gradient).off_below(z_f));
+        sim.loads[pressure].load = Box::new(region_two_pressure(b, &sim, cfg, z_f));
         let s = run(&mut sim, b, "seed cleft", cfg, cfg.method, &mut history)?;
+        let p = body_position(&sim, b.bottom);
+        seed_lateral = (p[0] - bottom_sym[0]).hypot(p[1] - bottom_sym[1]);
         iterations += s.iterations;
         converged &= s.converged;
         steps.push(s);
@@ -605,7 +633,8 @@ pub fn cleft_from_symmetric(
             sim.constraints.release(&patch);
             sim.loads[pressure].load = Box::new(pressure_load(b, cfg.dp_bottom, cfg.gradient));
             let mut v_prev = f64::NAN;
-            for k in 1..=cfg.max_release_substeps.max(1) {
+            let mut settled = false;
+            for k in 1..=cfg.max_release_substeps.max(2) {
                 let s = run(
                     &mut sim,
                     b,
@@ -618,11 +647,17 @@ pub fn cleft_from_symmetric(
                 converged &= s.converged;
                 let v = s.volume_m3;
                 steps.push(s);
-                if !converged || ((v - v_prev) / v).abs() < cfg.volume_tolerance {
+                if !converged {
+                    break;
+                }
+                if ((v - v_prev) / v).abs() < cfg.volume_tolerance {
+                    settled = true;
                     break;
                 }
                 v_prev = v;
             }
+            // Every sub-step converged but the volume kept changing: not a settled shape.
+            converged &= settled;
         }
     }
 
@@ -669,6 +704,7 @@ pub fn cleft_from_symmetric(
         delta_total_j: -p_mean * dv + d_u,
         delta_total_potential_j: (u_cleft + pot_cleft) - (u_sym + pot_sym),
         bottom_fitting_shift_m: shift,
+        seed_lateral_shift_m: seed_lateral,
         tendon_force_away_n: tendon_cleft.get(away_seam).map(mid_bar).unwrap_or(0.0),
         tendon_force_max_n: fmax,
         tendon_force_min_n: fmin,
