@@ -2,7 +2,7 @@
 
 use crate::law::Voigt;
 use crate::matrix::Mat3;
-use crate::principal::principal_strain;
+use crate::principal::{PrincipalFrame, principal_strain, principal_strain_frame, strain_angle};
 
 /// Wrinkled stress: a uniaxial stress `E·ε1` along the major principal strain direction `φ`,
 /// `{S} = E·ε1·(cos²φ, sin²φ, sinφ·cosφ)`. Returns the stress and `φ` in [0, π).
@@ -12,13 +12,18 @@ use crate::principal::principal_strain;
 /// for equal principal strains.
 #[inline]
 pub fn miller_hedgepeth_stress(young: f64, strain: &Voigt) -> (Voigt, f64) {
-    let p = principal_strain(strain);
-    let (s, c) = p.angle.sin_cos();
-    let t = young * p.major;
     (
-        [t * c * c, t * s * s, t * s * c],
-        p.angle.rem_euclid(std::f64::consts::PI),
+        miller_hedgepeth_stress_in(young, &principal_strain_frame(strain)),
+        strain_angle(strain),
     )
+}
+
+/// [`miller_hedgepeth_stress`] from the principal frame of the strain (no trigonometric call):
+/// `cos²φ = ½(1 + cos 2φ)`, `sin²φ = ½(1 − cos 2φ)`, `sinφ·cosφ = ½·sin 2φ`.
+#[inline]
+pub fn miller_hedgepeth_stress_in(young: f64, p: &PrincipalFrame) -> Voigt {
+    let h = 0.5 * young * p.major;
+    [h * (1.0 + p.cos2), h * (1.0 - p.cos2), h * p.sin2]
 }
 
 /// The Miller–Hedgepeth matrix `D_w = E/4·[[2(1+P), 0, Q], [0, 2(1−P), Q], [Q, Q, 1]]` with

@@ -9,9 +9,12 @@ use crate::criterion::{TrialState, WrinklingCriterion};
 use crate::isotropic::IsotropicElastic;
 use crate::kang_im::{kang_im_stress, natural_transverse_strain};
 use crate::law::{FilmState, MembraneResponse, Voigt};
-use crate::miller_hedgepeth::miller_hedgepeth_stress;
+use crate::miller_hedgepeth::miller_hedgepeth_stress_in;
 use crate::orthotropic::Orthotropic;
-use crate::principal::{principal_strain, principal_stress};
+use crate::principal::{
+    principal_strain, principal_strain_frame, principal_stress, principal_stress_frame,
+    strain_angle, stress_angle,
+};
 use std::f64::consts::PI;
 
 const SLACK: MembraneResponse = MembraneResponse {
@@ -21,6 +24,11 @@ const SLACK: MembraneResponse = MembraneResponse {
 };
 
 /// Isotropic film: taut `D_t·E`, Miller–Hedgepeth when wrinkled, zero when slack.
+///
+/// The solver calls this once per triangle per iteration, so it does the principal analysis of
+/// the trial stress and of the strain once each with one `sqrt` (no angle), and one `atan2` for
+/// the reported angle of the state it returns (the wrinkled stress comes from `cos 2φ`,
+/// `sin 2φ` of the strain's principal frame, [`miller_hedgepeth_stress_in`]).
 #[inline]
 pub fn isotropic_response(
     law: &IsotropicElastic,
@@ -28,8 +36,8 @@ pub fn isotropic_response(
     strain: &Voigt,
 ) -> MembraneResponse {
     let trial = law.stress(strain);
-    let ps = principal_stress(&trial);
-    let pe = principal_strain(strain);
+    let ps = principal_stress_frame(&trial);
+    let pe = principal_strain_frame(strain);
     let t = TrialState {
         sigma1: ps.major,
         sigma2: ps.minor,
@@ -42,16 +50,13 @@ pub fn isotropic_response(
         FilmState::Taut if ps.minor > 0.0 => MembraneResponse {
             stress: trial,
             state: FilmState::Taut,
-            wrinkle_angle: ps.angle.rem_euclid(PI),
+            wrinkle_angle: stress_angle(&trial),
         },
-        _ if pe.major > 0.0 => {
-            let (stress, angle) = miller_hedgepeth_stress(law.young, strain);
-            MembraneResponse {
-                stress,
-                state: FilmState::Wrinkled,
-                wrinkle_angle: angle,
-            }
-        }
+        _ if pe.major > 0.0 => MembraneResponse {
+            stress: miller_hedgepeth_stress_in(law.young, &pe),
+            state: FilmState::Wrinkled,
+            wrinkle_angle: strain_angle(strain),
+        },
         _ => SLACK,
     }
 }
