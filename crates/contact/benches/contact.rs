@@ -26,7 +26,7 @@ fn main() {
         .unwrap_or_else(|| vec![10_000, 50_000, 54_400, 200_000]);
     println!("rayon threads: {}", rayon::current_num_threads());
     println!(
-        "{:>8} {:>8} {:>9} {:>9} {:>10} {:>10} {:>10} {:>9} {:>9} {:>11} {:>12}",
+        "{:>8} {:>8} {:>9} {:>9} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9} {:>11} {:>12}",
         "tris",
         "nodes",
         "cands",
@@ -36,6 +36,7 @@ fn main() {
         "narrow ms",
         "rebuilds",
         "build ms",
+        "ee lists",
         "first ms",
         "intersect ms"
     );
@@ -79,6 +80,7 @@ fn main() {
             let steps = 400;
             let (mut total, mut narrow) = (Duration::ZERO, Duration::ZERO);
             let (mut rebuilds, mut rebuild_time) = (0, Duration::ZERO);
+            let mut ee_lists = 0;
             let mut last = first;
             for s in 0..steps {
                 let ph = 2.0 * std::f64::consts::PI * s as f64 / 200.0;
@@ -101,6 +103,7 @@ fn main() {
                     rebuilds += 1;
                     rebuild_time += dt;
                 }
+                ee_lists += st.edge_list_rebuilt as usize;
                 last = st;
             }
             let step_ms = total.as_secs_f64() * 1e3 / steps as f64;
@@ -110,7 +113,7 @@ fn main() {
             let ni = count_intersections(&pos, &tris);
             let inter_ms = t.elapsed().as_secs_f64() * 1e3;
             println!(
-                "{:>8} {:>8} {:>9} {:>9} {:>10.3} {:>10.1} {:>10.3} {:>9} {:>9.2} {:>11.1} {:>9.1} ({ni})",
+                "{:>8} {:>8} {:>9} {:>9} {:>10.3} {:>10.1} {:>10.3} {:>9} {:>9.2} {:>9} {:>11.1} {:>9.1} ({ni})",
                 tris.len(),
                 nn,
                 last.candidates,
@@ -124,6 +127,7 @@ fn main() {
                 } else {
                     0.0
                 },
+                ee_lists,
                 first_ms,
                 inter_ms,
             );

@@ -1,31 +1,58 @@
 //! [`SelfContact`]: frictionless penalty self-contact of a triangulated film.
 //!
 //! Per step ([`SelfContact::compute`]):
-//! 1. *Skin check* (O(n), parallel): the largest displacement of any node since the candidate
-//!    list was built. While it is ≤ `margin`, the list is still complete (Verlet list) and the
-//!    broad phase is skipped — the common case of a relaxation.
-//! 2. *Broad phase* (only when the skin is exceeded, or after a topology/mask change): triangle
-//!    and edge boxes fattened by `r = gap + 2·margin` are written into two parry BVHs in
-//!    parallel (`insert_or_update_batch_partially_parallel`), which are then refitted
-//!    (`refit_parallel`), or rebuilt when their SAH cost has degraded. Each active vertex is
-//!    queried as a point against the triangle BVH and each active edge's box against the edge
-//!    BVH (rayon, fixed chunks); pairs sharing a node are dropped, the rest are kept if their
-//!    exact distance is `< r`. The list is sorted by (vertex, triangle) / (edge, edge) and
-//!    the remembered side of each vertex–triangle pair carried over from the old list.
-//! 3. *Narrow phase* (parallel over fixed chunks of the list): exact closest points; a pair
-//!    closer than the gap contributes `f = k (gap − d)` along the separating direction,
-//!    distributed by barycentric weights.
+//! 1. *Skin check* (O(n)): the largest displacement of any node since the candidate list was
+//!    built. While it is ≤ `margin`, the list is still complete (Verlet list) and the broad
+//!    phase is skipped — the common case of a relaxation. With edge–edge pairs on, the edges'
+//!    bend weights are refreshed too (triangle normals, then one dot product per edge), and an
+//!    edge that has become bent since the list was built forces a new list.
+//! 2. *Broad phase* (only when the skin is exceeded, after a topology/mask change, or for a
+//!    newly bent edge): triangle boxes fattened by `r = gap + 2·margin` are written into a
+//!    parry BVH (`insert_or_update_batch_partially_parallel` + `refit_parallel`, or a rebuild
+//!    when its SAH cost has degraded) and each contact vertex is queried as a point against
+//!    it. Edge–edge candidates are searched only among *eligible* edges — free edges and
+//!    edges whose ridge rise exceeds `RISE_ELIGIBLE·gap` (see [`crate::edge_weight`]) — in a
+//!    BVH built afresh over them: a flat film has almost none. Pairs sharing a node are
+//!    dropped, the rest kept if their exact distance is `< r`; lists are sorted by
+//!    (vertex, triangle) / (edge, edge) and the remembered side of each vertex–triangle pair
+//!    is carried over from the old list.
+//! 3. *Narrow phase* (fixed chunks of contact vertices / of the edge list): exact closest
+//!    points; each force-carrying pair contributes `k (gap − d)` along the separating
+//!    direction, distributed by barycentric weights.
 //! 4. *Accumulation* (sequential, in list order): the forces are added to `forces_out` and the
-//!    energies summed, so the result has the same bits for any number of threads.
+//!    energies summed, so the result has the same bits for any number of threads. Meshes
+//!    below `SEQUENTIAL_BELOW` nodes run every loop on the calling thread (same chunks).
+//!
+//! # Feature ownership (no double counting)
+//! A vertex's candidates are classified together. Each triangle's closest point to the vertex
+//! lies in its face, on one of its edges or at one of its nodes. A *face* pair always counts.
+//! An *edge* or *node* counts once (for the first triangle reporting it) and only if every
+//! candidate triangle containing that edge / node reports the same feature — the vertex lies
+//! in the feature's own Voronoi wedge; otherwise a face (or edge) of that patch is closer and
+//! owns the contact. So a vertex pressed onto a flat sheet gets `k (gap − d)` once wherever it
+//! lands (face, shared edge, node: `tests/ownership.rs`), and over a convex ridge one pair
+//! along the ridge's normal. The feature nearest the vertex always passes the test, so a
+//! vertex within the gap always has a pair, and on flat and convex patches the hand-over
+//! between features happens at equal distance (continuous energy). Known limit: a vertex of
+//! another part inside a concave crease sits in both faces' regions (two pairs, correct);
+//! where it leaves one face's region that face's pair ends at `d = dist(vertex, crease edge)`
+//! rather than at the gap, a jump of `½k(gap − d)²` in energy.
+//!
+//! A vertex–vertex contact is seen from both vertices (each is a vertex within the gap of the
+//! other surface), as two offset vertices each over the other's face are.
+//!
+//! Edge–edge pairs own only crossings of two ridges (or free edges) whose closest points are
+//! inside both edges; their energy is weighted to fade smoothly where the closest point nears
+//! an endpoint (there the vertex's own pairs own it), where the edges turn parallel, and where
+//! either edge flattens ([`crate::edge_weight`]); forces are the exact gradient, weight
+//! included.
 //!
 //! Separating direction: a vertex whose closest point lies inside a triangle's face is pushed
 //! along the face normal, with the side it was on remembered (refreshed every step while the
 //! pair is farther than the gap), so a vertex that was driven through a face is still pushed
 //! back to its own side (`d` is then negative and the force larger than `k·gap`). Every other
 //! configuration (closest point on an edge or a corner, edge–edge) uses the unsigned
-//! direction `(p − q)/|p − q|`. All regions are counted (a vertex near an edge sees both
-//! triangles of that edge), which keeps the energy continuous; the stiffness rule allows for
-//! that multiplicity.
+//! direction `(p − q)/|p − q|`.
 
 use std::time::{Duration, Instant};
 
@@ -94,6 +121,9 @@ pub struct ContactStats {
     pub list_rebuilt: bool,
     /// The BVHs were rebuilt (not only refitted) this step.
     pub bvh_rebuilt: bool,
+    /// Only the edge–edge list was rebuilt this step (an edge became bent since the last
+    /// list build).
+    pub edge_list_rebuilt: bool,
     /// Time in the skin check and broad phase.
     pub broad_phase: Duration,
     /// Time in the narrow phase and accumulation.
@@ -582,7 +612,9 @@ impl SelfContact {
             return Err(ContactError::NonFinitePosition { node });
         }
         // Bend weights of the edges (edge–edge pairs exist only between bent edges); an edge
-        // that was not eligible at the last list build but is bent now forces a new list.
+        // that was not eligible at the last list build but is bent now forces a new
+        // edge–edge list.
+        let mut ee_stale = false;
         if self.opts.edge_edge {
             self.update_bends(positions);
             if self.list_valid {
@@ -597,14 +629,16 @@ impl SelfContact {
                         .with_min_len(CHUNK)
                         .any(bent_late)
                 };
-                if stale {
-                    self.list_valid = false;
-                }
+                ee_stale = stale;
             }
         }
         if !self.list_valid || worst > margin * margin {
             stats.bvh_rebuilt = self.build_list(positions);
             stats.list_rebuilt = true;
+        } else if ee_stale {
+            let r = self.gap + 2.0 * (margin + worst.sqrt());
+            self.build_edge_list(positions, r);
+            stats.edge_list_rebuilt = true;
         }
         stats.candidates = self.candidate_count();
         let t1 = Instant::now();
@@ -669,39 +703,12 @@ impl SelfContact {
             ]);
             (Aabb::new(b.mins - fat, b.maxs + fat), i as u32, 0.0)
         });
-        let edges = &self.edges;
-        // Eligible edges: on, and with a rise past RISE_ELIGIBLE·gap (half the rise at which
-        // a bend weight starts) or free; the edge tree is built afresh over them.
-        self.edge_eligible.clear();
-        self.eligible_edges.clear();
-        if self.opts.edge_edge {
-            let rho = &self.edge_rise;
-            let on = &self.masks.edge_on;
-            let r_min = RISE_ELIGIBLE * self.gap;
-            self.edge_eligible
-                .extend((0..edges.len()).map(|e| on[e] && rho[e] > r_min));
-            self.eligible_edges
-                .extend((0..edges.len() as u32).filter(|&e| self.edge_eligible[e as usize]));
-        } else {
-            self.edge_eligible.resize(edges.len(), false);
-        }
-        let elig = &self.eligible_edges;
-        fill_parallel(&mut self.edge_tree.updates, elig.len(), |i| {
-            let e = edges[elig[i] as usize];
-            let b = exact_box(&[positions[e[0] as usize], positions[e[1] as usize]]);
-            (Aabb::new(b.mins - fat, b.maxs + fat), i as u32, 0.0)
-        });
-        self.edge_tree.built = false;
         let force = self.list_builds_since_bvh_rebuild + 1 >= self.opts.bvh_rebuild_every;
         let small = self.n_nodes < SEQUENTIAL_BELOW;
         let ratio = self.opts.bvh_rebuild_ratio;
         let mut rebuilt = false;
         if self.opts.vertex_triangle {
             rebuilt |= self.tri_tree.update(&mut self.ws, ratio, force, small);
-        }
-        if self.opts.edge_edge {
-            // Always built afresh (over the eligible edges): not counted as a BVH rebuild.
-            self.edge_tree.update(&mut self.ws, ratio, force, small);
         }
         if rebuilt {
             self.bvh_rebuilds += 1;
@@ -774,6 +781,46 @@ impl SelfContact {
             self.vt_nchunks = nchunks;
         }
 
+        self.build_edge_list(positions, r);
+        rebuilt
+    }
+
+    /// Edge–edge broad phase at `positions` with search radius `r`: the eligible edges (on,
+    /// and a rise past `RISE_ELIGIBLE·gap` or free), a BVH built afresh over them, and the
+    /// pairs closer than `r`. Run with every list build (`r = gap + 2·margin`) and alone when
+    /// an edge became bent after the last list build, with `r` enlarged by twice the largest
+    /// displacement since then (so the list stays complete until the common skin check).
+    fn build_edge_list(&mut self, positions: &[P], r: f64) {
+        let fat = Vector::splat(r);
+        let small = self.n_nodes < SEQUENTIAL_BELOW;
+        let ratio = self.opts.bvh_rebuild_ratio;
+        let edges = &self.edges;
+        // Eligible edges: on, and with a rise past RISE_ELIGIBLE·gap (half the rise at which
+        // a bend weight starts) or free; the edge tree is built afresh over them.
+        self.edge_eligible.clear();
+        self.eligible_edges.clear();
+        if self.opts.edge_edge {
+            let rho = &self.edge_rise;
+            let on = &self.masks.edge_on;
+            let r_min = RISE_ELIGIBLE * self.gap;
+            self.edge_eligible
+                .extend((0..edges.len()).map(|e| on[e] && rho[e] > r_min));
+            self.eligible_edges
+                .extend((0..edges.len() as u32).filter(|&e| self.edge_eligible[e as usize]));
+        } else {
+            self.edge_eligible.resize(edges.len(), false);
+        }
+        let elig = &self.eligible_edges;
+        fill_parallel(&mut self.edge_tree.updates, elig.len(), |i| {
+            let e = edges[elig[i] as usize];
+            let b = exact_box(&[positions[e[0] as usize], positions[e[1] as usize]]);
+            (Aabb::new(b.mins - fat, b.maxs + fat), i as u32, 0.0)
+        });
+        self.edge_tree.built = false;
+        if self.opts.edge_edge {
+            // Always built afresh (over the eligible edges): not counted as a BVH rebuild.
+            self.edge_tree.update(&mut self.ws, ratio, false, small);
+        }
         // Edge–edge candidates.
         self.ee.clear();
         if self.opts.edge_edge && self.edge_tree.built {
@@ -831,7 +878,6 @@ impl SelfContact {
                 self.ee.extend_from_slice(c);
             }
         }
-        rebuilt
     }
 
     fn narrow(&mut self, positions: &[P], forces_out: &mut [P], stats: &mut ContactStats) {

@@ -144,8 +144,10 @@ fn check_gradient(pos: &[P], tris: &[[u32; 3]], gap: f64, samples: usize) {
 #[test]
 fn same_bits_for_one_and_two_threads() {
     let gap = 0.01;
-    // A mesh large enough for several parallel chunks.
-    let (pos, tris) = folded_sheet(30, 40, 0.02, 0.8 * gap, 0.2 * gap, 11);
+    // A mesh large enough for several parallel chunks (4 941 nodes, above the size below which
+    // every loop runs on the calling thread), folded, with bent edges (jitter ±gap at 2 cm
+    // cells) so both kinds of pairs are present.
+    let (pos, tris) = folded_sheet(40, 60, 0.02, 0.8 * gap, gap, 11);
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -155,6 +157,7 @@ fn same_bits_for_one_and_two_threads() {
             let mut c = SelfContact::new(pos.len(), &tris, gap, constant(1e4)).unwrap();
             let mut f = vec![[0.0; 3]; pos.len()];
             let s = c.compute(&pos, &mut f).unwrap();
+            assert!(s.edge_edge_pairs > 10, "{s:?}");
             (f, s.energy.to_bits(), s.active_pairs())
         })
     };
