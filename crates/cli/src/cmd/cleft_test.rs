@@ -29,6 +29,15 @@ pub enum MethodArg {
     Explicit,
 }
 
+/// A switch.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum OnOff {
+    /// On.
+    On,
+    /// Off.
+    Off,
+}
+
 /// Where the symmetric start is solved.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum StartArg {
@@ -65,6 +74,9 @@ pub struct CleftTestArgs {
     /// Alternative lobe pattern of the design file.
     #[arg(long)]
     pub pattern: Option<String>,
+    /// Self-contact of the film in the clefting steps (off: the hull may pass through itself).
+    #[arg(long, value_enum, default_value = "on")]
+    pub contact: OnOff,
     /// Follow-up: after the test, raise Δp_D to this value (Pa) and relax again.
     #[arg(long)]
     pub raise_to: Option<f64>,
@@ -115,6 +127,7 @@ pub fn config(a: &CleftTestArgs) -> anyhow::Result<(Design, CleftTestConfig)> {
         MethodArg::QuasiStatic => CleftMethod::QuasiStatic,
         MethodArg::Explicit => CleftMethod::Explicit,
     };
+    cfg.contact = a.contact == OnOff::On;
     cfg.symmetry = match a.start {
         StartArg::Sector => Symmetry::HalfLobeSector,
         StartArg::Hull => Symmetry::FullHull,

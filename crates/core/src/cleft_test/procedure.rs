@@ -93,6 +93,14 @@ pub struct CleftTestConfig {
     pub options: BalloonOptions,
     /// After the test, raise `Δp_D` to this value and relax again (follow-up), if set.
     pub raise_dp_bottom: Option<f64>,
+    /// Frictionless self-contact of the film in the clefting steps (default on; off is the
+    /// "balloon passes through itself" experiment).
+    pub contact: bool,
+    /// Contact gap as a fraction of the smallest reference triangle altitude of the hull. 0.2:
+    /// the contact model needs the gap below about half the smallest altitude (else flat film
+    /// touches itself across one element), with a margin for the in-plane distortion of wrinkled
+    /// elements.
+    pub contact_gap_fraction: f64,
 }
 
 impl CleftTestConfig {
@@ -112,6 +120,8 @@ impl CleftTestConfig {
             max_release_substeps: 4,
             options: BalloonOptions::default(),
             raise_dp_bottom: None,
+            contact: true,
+            contact_gap_fraction: 0.2,
         }
     }
 }
@@ -610,6 +620,19 @@ pub fn cleft_from_symmetric(
         .collect();
     let mut converged = steps.iter().all(|s| s.converged);
     let mut seed_lateral = 0.0;
+    if cfg.contact {
+        let h_min = sim
+            .model
+            .triangles
+            .height
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        sim.enable_contact(
+            cfg.contact_gap_fraction * h_min,
+            crate::contact::ContactOptions::default(),
+        )?;
+    }
 
     if converged {
         // Step 1: seed the cleft.
@@ -711,7 +734,7 @@ pub fn cleft_from_symmetric(
         height_m: sh.height_m,
         max_radius_m: sh.max_radius_m,
         intersections,
-        contact: false,
+        contact: cfg.contact,
         converged,
         iterations,
         wall_s: 0.0,
