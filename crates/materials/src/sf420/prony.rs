@@ -202,8 +202,43 @@ impl Prony {
     }
 }
 
+impl Prony {
+    /// `ΔD(ψ)` and `ψ·dΔD/dψ = Σ D_i·(ψ/τ_i)·exp(−ψ/τ_i)` in one pass (the slope for the Newton
+    /// step of the SF420 fixed point); saturated terms add `D_i` and no slope.
+    #[inline]
+    pub fn delta_d_and_log_slope(&self, psi: f64) -> (f64, f64) {
+        if psi <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let (mut sum, mut slope) = (0.0, 0.0);
+        for i in 0..self.n {
+            let r = psi / self.tau[i];
+            if r > SATURATED {
+                sum += self.d[i];
+            } else {
+                let e = (-r).exp_m1();
+                sum -= self.d[i] * e;
+                slope += self.d[i] * r * (1.0 + e);
+            }
+        }
+        (sum, slope)
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn log_slope_matches_a_central_difference() {
+        let p = super::Prony::sf420();
+        for psi in [1e-3, 0.7, 20.0, 3e3, 1e5] {
+            let (dd, slope) = p.delta_d_and_log_slope(psi);
+            assert_eq!(dd, p.delta_d(psi));
+            let h = 1e-6;
+            let fd = (p.delta_d(psi * (1.0 + h)) - p.delta_d(psi * (1.0 - h))) / (2.0 * h);
+            assert!((slope - fd).abs() < 1e-7 * dd, "ψ={psi}: {slope} vs {fd}");
+        }
+    }
+
     use super::*;
 
     #[test]

@@ -33,8 +33,10 @@
 //! `|Δx| ≤ X_TOLERANCE_MPA + X_TOLERANCE_REL·x` (then the stress is converged to ~1e-12
 //! relative, since `dlnσ/dx ≈ 0.13 MPa⁻¹`); the test `fixed_point_converges_in_few_evaluations`
 //! checks that it takes at most 20 evaluations of `h` over a range of stresses (≈10–12 seen). With at most one increment
-//! `ε̃ = ε/D11` and the wrinkled response is computed once and scaled by `1/D11(x)` per
-//! iteration (exact, by homogeneity); with more, each iteration redoes the response of `ε̃(x)`.
+//! `ε̃ = ε/D11` and the wrinkled response is computed once and scaled by `1/D11(x)` (exact, by
+//! homogeneity), and the scalar equation is solved by safeguarded Newton with the exact slope
+//! ([`Sf420Film::one_increment`], 3–5 evaluations); with more, each iteration redoes the
+//! response of `ε̃(x)` (Kang–Im in every iteration: the cost of the coupled definition).
 //! If `h(h(0)) > 0` (possible only for non-proportional histories where σ_eff is not monotone in
 //! x), `x = h(0)` is used.
 //!
@@ -60,7 +62,7 @@
 
 use super::compliance::{D0_PER_MPA, pseudoelastic_compliance, unit_stiffness};
 use super::prony::Prony;
-use super::shift::{Nonlinearity, a_t, sigma_eff, sigma0};
+use super::shift::{G2_SLOPE, LOG_A_SIGMA_SLOPE, Nonlinearity, a_t, sigma_eff, sigma0};
 use crate::criterion::WrinklingCriterion;
 use crate::law::{
     FilmState, LawInput, MAX_INCREMENTS, MembraneLaw, MembraneResponse, StrainHistory, Voigt,
@@ -206,35 +208,22 @@ impl Sf420Film {
         if self.superposition == Superposition::Separate && inc.n > 1 {
             return self.solve_separate(&inc, t);
         }
-        // With one increment the response of ε/D11 is the response of ε scaled by 1/D11.
-        let single =
-            (inc.n == 1).then(|| orthotropic_response(&self.unit, self.criterion, &inc.strain[0]));
-        let se_single = single.map(|r| sigma_eff(&r.stress));
+        if inc.n == 1 {
+            return self.one_increment(&inc.strain[0], t - inc.start[0]);
+        }
         let eval = |x: f64| -> Trial {
             let nl = Nonlinearity::at_excess(x);
-            let response = if let Some(r) = single {
-                let d = self.d11(&nl, t - inc.start[0]);
-                MembraneResponse {
-                    stress: r.stress.map(|v| v / d),
-                    ..r
+            let mut et = [0.0; 3];
+            for k in 0..inc.n {
+                let d = self.d11(&nl, t - inc.start[k]);
+                for j in 0..3 {
+                    et[j] += inc.strain[k][j] / d;
                 }
-            } else {
-                let mut et = [0.0; 3];
-                for k in 0..inc.n {
-                    let d = self.d11(&nl, t - inc.start[k]);
-                    for j in 0..3 {
-                        et[j] += inc.strain[k][j] / d;
-                    }
-                }
-                orthotropic_response(&self.unit, self.criterion, &et)
-            };
-            let se = match (single, se_single) {
-                (Some(_), Some(s)) => s / self.d11(&nl, t - inc.start[0]),
-                _ => sigma_eff(&response.stress),
-            };
+            }
+            let response = orthotropic_response(&self.unit, self.criterion, &et);
             Trial {
                 x,
-                h: (se - self.sigma0).max(0.0) - x,
+                h: (sigma_eff(&response.stress) - self.sigma0).max(0.0) - x,
                 response,
             }
         };
@@ -252,6 +241,76 @@ impl Sf420Film {
 }
 
 impl Sf420Film {
+    /// One increment `strain` applied `elapsed` seconds ago, on its own: the unit-stiffness
+    /// response `r` (Kang–Im once; `σ = r/D11` exactly, by homogeneity) and the scalar fixed point
+    /// `x = σ_eff(r)/D11(x) − σ0` when that is positive ([`Sf420Film::excess_fixed_point`]).
+    /// Returns the response (MPa), `x` and the number of `D11` evaluations.
+    fn one_increment(&self, strain: &Voigt, elapsed: f64) -> (MembraneResponse, f64, usize) {
+        let r = orthotropic_response(&self.unit, self.criterion, strain);
+        if r.state == FilmState::Slack {
+            return (r, 0.0, 0);
+        }
+        let (x, d, n) = self.excess_fixed_point(sigma_eff(&r.stress), elapsed);
+        (
+            MembraneResponse {
+                stress: r.stress.map(|v| v / d),
+                ..r
+            },
+            x,
+            n,
+        )
+    }
+
+    /// Solve `g(x) = s/D11(x) − σ0 − x = 0` for the excess stress of one increment, `s` being
+    /// `σ_eff` of its unit-stiffness response (so its stress has `σ_eff = s/D11`); `x = 0` if
+    /// `s/D11(0) ≤ σ0`. `g` is decreasing (D11 grows with x) and `g(g(0)) ≤ 0`, so the root is
+    /// bracketed by `[0, g(0)]`; safeguarded Newton with the exact slope
+    /// `g' = −s·D11'/D11² − 1`, `D11' = G2_SLOPE·ΔD + g2·ln10·LOG_A_SIGMA_SLOPE·ψ·ΔD'(ψ)`
+    /// (bisection whenever a step leaves the bracket), to the tolerances of the coupled fixed
+    /// point. Typically 3–5 evaluations (Illinois without the slope took 10–12). Returns
+    /// `(x, D11(x), evaluations)`.
+    fn excess_fixed_point(&self, s: f64, elapsed: f64) -> (f64, f64, usize) {
+        let elapsed = elapsed.max(0.0);
+        let eval = |x: f64| -> (f64, f64, f64) {
+            let nl = Nonlinearity::at_excess(x);
+            let psi = elapsed / (self.a_t * nl.a_sigma);
+            let (dd, psi_slope) = self.prony.delta_d_and_log_slope(psi);
+            let d = D0_PER_MPA + nl.g2 * dd;
+            let d_slope =
+                G2_SLOPE * dd + nl.g2 * std::f64::consts::LN_10 * LOG_A_SIGMA_SLOPE * psi_slope;
+            let g = s / d - self.sigma0 - x;
+            (g, d, -s * d_slope / (d * d) - 1.0)
+        };
+        let (g0, d0, slope0) = eval(0.0);
+        if g0 <= 0.0 {
+            return (0.0, d0, 1);
+        }
+        let (mut lo, mut hi) = (0.0, g0);
+        let (mut x, mut g, mut d, mut slope) = (0.0, g0, d0, slope0);
+        let mut n = 1;
+        while n < MAX_FIXED_POINT_ITERATIONS {
+            let newton = x - g / slope;
+            let next = if newton >= lo && newton <= hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            (g, d, slope) = eval(next);
+            x = next;
+            n += 1;
+            if g > 0.0 {
+                lo = x;
+            } else {
+                hi = x;
+            }
+            // The next Newton step is the remaining error (quadratic convergence).
+            if (g / slope).abs() <= X_TOLERANCE_MPA + X_TOLERANCE_REL * x {
+                break;
+            }
+        }
+        (x, d, n)
+    }
+
     /// [`Superposition::Separate`]: each increment wrinkled on its own strain, with its own
     /// scalar fixed point `x_k = max(0, σ_eff(r_k)/D11_k(x_k) − σ0)` (`r_k` the unit-stiffness
     /// response of `Δε_k`, exact by homogeneity), then summed. Returns the largest `x_k` and the
@@ -261,41 +320,16 @@ impl Sf420Film {
         let (mut taut, mut wrinkled) = (false, false);
         let (mut x_max, mut evals) = (0.0f64, 0usize);
         for k in 0..inc.n {
-            let r = orthotropic_response(&self.unit, self.criterion, &inc.strain[k]);
-            match r.state {
+            let (best, x, n) = self.one_increment(&inc.strain[k], t - inc.start[k]);
+            match best.state {
                 FilmState::Slack => continue,
                 FilmState::Taut => taut = true,
                 FilmState::Wrinkled => wrinkled = true,
             }
-            let se = sigma_eff(&r.stress);
-            let elapsed = t - inc.start[k];
-            let eval = |x: f64| -> Trial {
-                let d = self.d11(&Nonlinearity::at_excess(x), elapsed);
-                Trial {
-                    x,
-                    h: (se / d - self.sigma0).max(0.0) - x,
-                    response: MembraneResponse {
-                        stress: r.stress.map(|v| v / d),
-                        ..r
-                    },
-                }
-            };
-            let lo = eval(0.0);
-            let (best, n) = if lo.h <= 0.0 {
-                (lo, 1)
-            } else {
-                let hi = eval(lo.h);
-                if hi.h >= 0.0 {
-                    (hi, 2)
-                } else {
-                    let (b, n) = illinois(eval, lo, hi);
-                    (b, n + 2)
-                }
-            };
             evals += n;
-            x_max = x_max.max(best.x);
+            x_max = x_max.max(x);
             for j in 0..3 {
-                stress[j] += best.response.stress[j];
+                stress[j] += best.stress[j];
             }
         }
         let state = if taut {
@@ -399,7 +433,9 @@ mod tests {
                         time: 1000.0,
                         history: &h,
                     });
-                    assert!(n <= 20, "{n} evaluations for ε = {strain:?}");
+                    // One increment: safeguarded Newton; two: Illinois on the coupled response.
+                    let cap = if h.count == 0 { 8 } else { 20 };
+                    assert!(n <= cap, "{n} evaluations for ε = {strain:?}");
                     let x_back = (sigma_eff(&r.stress) - law.sigma0).max(0.0);
                     assert!(
                         (x_back - x).abs() <= 1e-9 * (1.0 + x),
