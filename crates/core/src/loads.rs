@@ -23,6 +23,7 @@ use rayon::prelude::*;
 use crate::external::{ExternalLoad, LoadContext};
 use crate::geometry::{BalloonMesh, Fitting};
 use crate::rigid::BodyLoad;
+use crate::solver::assembly::{ELEMENT_CHUNK, NODE_CHUNK};
 
 /// The gas pressure on a balloon.
 #[derive(Clone, Debug)]
@@ -126,28 +127,36 @@ impl ExternalLoad for HydrostaticPressure {
         let factor = ctx.factor;
         let tris = &ctx.model.triangles.nodes;
         let mut buf = std::mem::take(&mut self.tri_force);
-        buf.par_iter_mut().enumerate().for_each(|(t, out)| {
-            let [a, b, c] = tris[t].map(|i| x[i as usize]);
-            let zc = (a[2] + b[2] + c[2]) / 3.0;
-            if !self.film_active[t] || !self.on(zc) {
-                *out = [0.0; 3];
-                return;
-            }
-            let p = self.pressure(factor, zc, z_d) / 3.0;
-            let av = area_vector(a, b, c);
-            *out = [p * av[0], p * av[1], p * av[2]];
-        });
-        let inc = &ctx.model.incidence;
-        f.par_iter_mut().enumerate().for_each(|(n, fi)| {
-            for e in inc.of(n) {
-                if e.kind == 0 {
-                    let t = &buf[e.element as usize];
-                    fi[0] += t[0];
-                    fi[1] += t[1];
-                    fi[2] += t[2];
+        buf.par_chunks_mut(ELEMENT_CHUNK)
+            .enumerate()
+            .for_each(|(ci, chunk)| {
+                for (k, out) in chunk.iter_mut().enumerate() {
+                    let t = ci * ELEMENT_CHUNK + k;
+                    let [a, b, c] = tris[t].map(|i| x[i as usize]);
+                    let zc = (a[2] + b[2] + c[2]) / 3.0;
+                    if !self.film_active[t] || !self.on(zc) {
+                        *out = [0.0; 3];
+                        continue;
+                    }
+                    let p = self.pressure(factor, zc, z_d) / 3.0;
+                    let av = area_vector(a, b, c);
+                    *out = [p * av[0], p * av[1], p * av[2]];
                 }
-            }
-        });
+            });
+        // every corner of a triangle gets the same force: corner slot `3·t + a` reads `buf[t]`
+        let inc = &ctx.model.incidence;
+        f.par_chunks_mut(NODE_CHUNK)
+            .enumerate()
+            .for_each(|(ci, chunk)| {
+                for (k, fi) in chunk.iter_mut().enumerate() {
+                    for &c in inc.corners_of(ci * NODE_CHUNK + k) {
+                        let t = &buf[(c / 3) as usize];
+                        fi[0] += t[0];
+                        fi[1] += t[1];
+                        fi[2] += t[2];
+                    }
+                }
+            });
         self.tri_force = buf;
         for (bi, fan) in &self.discs {
             let c = ctx.bodies[*bi].position;

@@ -156,12 +156,24 @@ pub struct Incidence {
 
 /// Node → element incidence in CSR form, in a fixed order (all triangles by index, then all bars),
 /// so the per-node sums are the same bits whatever the thread count.
+///
+/// The same incidence is also stored split by kind as flat slot indices (`3·triangle + corner`,
+/// `2·bar + end`, in the order of `entries`), which is what the hot gathers read: one `u32` per
+/// corner into a contiguous corner-force buffer, and no branch on the kind.
 #[derive(Clone, Debug, Default)]
 pub struct NodeIncidence {
     /// `offsets[n]..offsets[n + 1]` indexes `entries` for node `n`.
     pub offsets: Vec<u32>,
     /// The entries.
     pub entries: Vec<Incidence>,
+    /// `corner_offsets[n]..corner_offsets[n + 1]` indexes `corners` for node `n`.
+    pub corner_offsets: Vec<u32>,
+    /// Triangle corners at each node as `3·triangle + local corner`.
+    pub corners: Vec<u32>,
+    /// `end_offsets[n]..end_offsets[n + 1]` indexes `ends` for node `n`.
+    pub end_offsets: Vec<u32>,
+    /// Bar ends at each node as `2·bar + local end`.
+    pub ends: Vec<u32>,
 }
 
 impl NodeIncidence {
@@ -169,6 +181,16 @@ impl NodeIncidence {
     #[inline]
     pub fn of(&self, node: usize) -> &[Incidence] {
         &self.entries[self.offsets[node] as usize..self.offsets[node + 1] as usize]
+    }
+    /// The triangle-corner slots (`3·triangle + corner`) of one node, in incidence order.
+    #[inline]
+    pub fn corners_of(&self, node: usize) -> &[u32] {
+        &self.corners[self.corner_offsets[node] as usize..self.corner_offsets[node + 1] as usize]
+    }
+    /// The bar-end slots (`2·bar + end`) of one node, in incidence order.
+    #[inline]
+    pub fn ends_of(&self, node: usize) -> &[u32] {
+        &self.ends[self.end_offsets[node] as usize..self.end_offsets[node + 1] as usize]
     }
 }
 
@@ -603,7 +625,31 @@ fn build_incidence(n: usize, tris: &[[u32; 3]], bars: &[[u32; 2]]) -> NodeIncide
             *slot += 1;
         }
     }
-    NodeIncidence { offsets, entries }
+    let mut corner_offsets = Vec::with_capacity(n + 1);
+    let mut end_offsets = Vec::with_capacity(n + 1);
+    let mut corners = Vec::with_capacity(3 * tris.len());
+    let mut ends = Vec::with_capacity(2 * bars.len());
+    corner_offsets.push(0);
+    end_offsets.push(0);
+    for a in 0..n {
+        for e in &entries[offsets[a] as usize..offsets[a + 1] as usize] {
+            if e.kind == 0 {
+                corners.push(3 * e.element + e.local as u32);
+            } else {
+                ends.push(2 * e.element + e.local as u32);
+            }
+        }
+        corner_offsets.push(corners.len() as u32);
+        end_offsets.push(ends.len() as u32);
+    }
+    NodeIncidence {
+        offsets,
+        entries,
+        corner_offsets,
+        corners,
+        end_offsets,
+        ends,
+    }
 }
 
 #[cfg(test)]
@@ -662,6 +708,10 @@ mod tests {
         assert!((m.node_mass[1] - mf - 2f64.sqrt()).abs() < 1e-12);
         assert_eq!(m.incidence.of(1).len(), 2);
         assert_eq!(m.incidence.of(1)[1].kind, 1);
+        assert_eq!(m.incidence.corners_of(1), &[1]);
+        assert_eq!(m.incidence.ends_of(1), &[0]);
+        assert_eq!(m.incidence.corners_of(2), &[2]);
+        assert_eq!(m.incidence.ends_of(2), &[1]);
         assert!((m.triangles.area0[0] - 0.5).abs() < 1e-15);
     }
 }

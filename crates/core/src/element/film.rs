@@ -6,11 +6,10 @@
 use crate::materials::{FilmState, LawInput, MembraneLaw, StrainHistory, Voigt};
 use crate::model::{FilmSection, Model};
 
-/// What the film kernel produces for one triangle.
+/// What the film kernel produces for one triangle, apart from its corner forces (those go to a
+/// separate contiguous buffer, [`crate::Fields::tri_force`], which is what the node gather reads).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct FilmOut {
-    /// Internal nodal forces (elastic + viscous) of the three corners, N.
-    pub f: [[f64; 3]; 3],
     /// PK2 stress from the law `(S11, S22, S12)`, Pa (without the viscous part).
     pub stress: Voigt,
     /// Green–Lagrange strain `(E11, E22, γ12)`.
@@ -55,7 +54,8 @@ pub fn green_strain(model: &Model, x: &[[f64; 3]], e: usize) -> Voigt {
     ]
 }
 
-/// The film kernel. `vel` (corner velocities) and `viscosity` (`b1·ρ·c_d·L_e`, Pa·s) enable the
+/// The film kernel: the element results and the internal forces (elastic + viscous, N) of its
+/// three corners. `vel` (corner velocities) and `viscosity` (`b1·ρ·c_d·L_e`, Pa·s) enable the
 /// bulk viscosity; pass `viscosity = 0` to skip it.
 #[inline]
 pub fn film_kernel(
@@ -68,7 +68,7 @@ pub fn film_kernel(
     time: f64,
     history: &StrainHistory,
     viscosity: f64,
-) -> FilmOut {
+) -> (FilmOut, [[f64; 3]; 3]) {
     let f = deformation_gradient(x, dm_inv);
     let c11 = dot(&f[0], &f[0]);
     let c22 = dot(&f[1], &f[1]);
@@ -118,13 +118,15 @@ pub fn film_kernel(
             out[a][k] = p1[k] * g[0] + p2[k] * g[1];
         }
     }
-    FilmOut {
-        f: out,
-        stress: s,
-        strain,
-        energy,
-        viscous_power,
-        angle: r.wrinkle_angle,
-        state: r.state,
-    }
+    (
+        FilmOut {
+            stress: s,
+            strain,
+            energy,
+            viscous_power,
+            angle: r.wrinkle_angle,
+            state: r.state,
+        },
+        out,
+    )
 }

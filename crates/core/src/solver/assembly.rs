@@ -8,7 +8,7 @@
 
 use rayon::prelude::*;
 
-use crate::element::{BarOut, FilmOut, bar_kernel, film_kernel};
+use crate::element::{BarOut, bar_kernel, film_kernel};
 use crate::external::LoadContext;
 use crate::model::Model;
 use crate::rigid::BodyLoad;
@@ -50,13 +50,14 @@ pub fn internal_forces(
     fields
         .tri
         .par_chunks_mut(ELEMENT_CHUNK)
+        .zip(fields.tri_force.par_chunks_mut(ELEMENT_CHUNK))
         .zip(ws.tri_partial.par_iter_mut())
         .enumerate()
-        .for_each(|(ci, (chunk, part))| {
+        .for_each(|(ci, ((chunk, forces), part))| {
             let base = ci * ELEMENT_CHUNK;
             let mut eu = 0.0;
             let mut ep = 0.0;
-            for (k, out) in chunk.iter_mut().enumerate() {
+            for (k, (out, force)) in chunk.iter_mut().zip(forces.iter_mut()).enumerate() {
                 let e = base + k;
                 let n = tri.nodes[e];
                 let xs = [x[n[0] as usize], x[n[1] as usize], x[n[2] as usize]];
@@ -69,7 +70,7 @@ pub fn internal_forces(
                     ([[0.0; 3]; 3], 0.0)
                 };
                 let sec = &model.films[tri.section[e] as usize];
-                *out = film_kernel(
+                (*out, *force) = film_kernel(
                     &xs,
                     &vs,
                     &tri.dm_inv[e],
@@ -114,7 +115,7 @@ pub fn internal_forces(
             }
             *part = [eu, ep];
         });
-    gather(model, &fields.tri, &fields.bar, &mut fields.f_int);
+    gather(model, &fields.tri_force, &fields.bar, &mut fields.f_int);
     let mut s = InternalSums::default();
     for p in &ws.tri_partial {
         s.film += p[0];
@@ -127,20 +128,25 @@ pub fn internal_forces(
     s
 }
 
-fn gather(model: &Model, tri: &[FilmOut], bar: &[BarOut], f: &mut [[f64; 3]]) {
+/// Node sums in the fixed incidence order (triangle corners by triangle index, then bar ends),
+/// reading the contiguous corner-force buffer through the flat corner slots.
+fn gather(model: &Model, tri_force: &[[[f64; 3]; 3]], bar: &[BarOut], f: &mut [[f64; 3]]) {
     let inc = &model.incidence;
+    let corner = tri_force.as_flattened();
     f.par_chunks_mut(NODE_CHUNK)
         .enumerate()
         .for_each(|(ci, chunk)| {
             let base = ci * NODE_CHUNK;
             for (k, fi) in chunk.iter_mut().enumerate() {
                 let mut s = [0.0; 3];
-                for e in inc.of(base + k) {
-                    let src = if e.kind == 0 {
-                        &tri[e.element as usize].f[e.local as usize]
-                    } else {
-                        &bar[e.element as usize].f[e.local as usize]
-                    };
+                for &c in inc.corners_of(base + k) {
+                    let src = &corner[c as usize];
+                    s[0] += src[0];
+                    s[1] += src[1];
+                    s[2] += src[2];
+                }
+                for &b in inc.ends_of(base + k) {
+                    let src = &bar[(b >> 1) as usize].f[(b & 1) as usize];
                     s[0] += src[0];
                     s[1] += src[1];
                     s[2] += src[2];
@@ -154,18 +160,17 @@ fn gather(model: &Model, tri: &[FilmOut], bar: &[BarOut], f: &mut [[f64; 3]]) {
 /// `f` in the model's fixed incidence order (parallel over nodes, deterministic).
 pub fn gather_triangle_forces(model: &Model, per_tri: &[[[f64; 3]; 3]], f: &mut [[f64; 3]]) {
     let inc = &model.incidence;
+    let corner = per_tri.as_flattened();
     f.par_chunks_mut(NODE_CHUNK)
         .enumerate()
         .for_each(|(ci, chunk)| {
             let base = ci * NODE_CHUNK;
             for (k, fi) in chunk.iter_mut().enumerate() {
-                for e in inc.of(base + k) {
-                    if e.kind == 0 {
-                        let src = &per_tri[e.element as usize][e.local as usize];
-                        fi[0] += src[0];
-                        fi[1] += src[1];
-                        fi[2] += src[2];
-                    }
+                for &c in inc.corners_of(base + k) {
+                    let src = &corner[c as usize];
+                    fi[0] += src[0];
+                    fi[1] += src[1];
+                    fi[2] += src[2];
                 }
             }
         });

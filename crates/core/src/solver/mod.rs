@@ -53,8 +53,10 @@ impl std::fmt::Debug for LoadEntry {
 /// Per-element results and nodal force fields of the last force evaluation.
 #[derive(Clone, Debug, Default)]
 pub struct Fields {
-    /// Film triangle results (forces, PK2 stress, strain, energy, state, angle).
+    /// Film triangle results (PK2 stress, strain, energy, state, angle).
     pub tri: Vec<FilmOut>,
+    /// Internal forces of the three corners of each film triangle (elastic + viscous), N.
+    pub tri_force: Vec<[[f64; 3]; 3]>,
     /// Bar results.
     pub bar: Vec<BarOut>,
     /// Internal nodal forces, N.
@@ -72,6 +74,7 @@ impl Fields {
         let n = model.n_nodes();
         Fields {
             tri: vec![FilmOut::default(); model.n_triangles()],
+            tri_force: vec![[[0.0; 3]; 3]; model.n_triangles()],
             bar: vec![BarOut::default(); model.n_bars()],
             f_int: vec![[0.0; 3]; n],
             f_ext: vec![[0.0; 3]; n],
