@@ -49,6 +49,17 @@ pub struct ContactOptions {
     /// A larger margin means rarer rebuilds but more candidates per step; 0.5·gap suits
     /// relaxations, whose per-step motion is a small fraction of the gap.
     pub margin_factor: f64,
+    /// Inner margin of the narrow phase, as a fraction of the gap; default 0.2 (≤
+    /// `margin_factor`).
+    ///
+    /// The narrow phase walks only the vertex–triangle candidates closer than
+    /// `gap + 2·inner margin`, a sub-list refreshed from the Verlet list (exact distances, no
+    /// BVH query) whenever a node has moved more than the inner margin since the last refresh;
+    /// it stays complete for the same reason as the Verlet list. With every upper node of a
+    /// folded sheet in contact, 0.2 halves the pairs walked per step (≈ 3 instead of 6 per
+    /// vertex) while a refresh, about the cost of one step over the whole Verlet list, is
+    /// needed only every ~20 steps of the benchmark's motion (far rarer in a relaxation).
+    pub inner_margin_factor: f64,
     /// Rebuild the BVH (binned SAH) when its surface-area cost `Σ area(internal node) /
     /// area(root)` has grown past this multiple of its value right after the last rebuild;
     /// otherwise the leaves are updated in place and refitted in parallel. Default 1.5: past it
@@ -68,6 +79,7 @@ impl Default for ContactOptions {
         ContactOptions {
             stiffness: Stiffness::default(),
             margin_factor: 0.5,
+            inner_margin_factor: 0.2,
             bvh_rebuild_ratio: 1.5,
             bvh_rebuild_every: 64,
             vertex_triangle: true,
@@ -102,6 +114,13 @@ impl ContactOptions {
                 "margin_factor",
                 self.margin_factor,
                 "a positive fraction of the gap, e.g. 0.5",
+            );
+        }
+        if !(self.inner_margin_factor > 0.0 && self.inner_margin_factor <= self.margin_factor) {
+            return bad(
+                "inner_margin_factor",
+                self.inner_margin_factor,
+                "a positive fraction of the gap, at most margin_factor, e.g. 0.2",
             );
         }
         if !(self.bvh_rebuild_ratio.is_finite() && self.bvh_rebuild_ratio >= 1.0) {

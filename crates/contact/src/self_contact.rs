@@ -121,6 +121,8 @@ pub struct ContactStats {
     pub list_rebuilt: bool,
     /// The BVHs were rebuilt (not only refitted) this step.
     pub bvh_rebuilt: bool,
+    /// The narrow phase's inner list was refreshed this step.
+    pub inner_list_rebuilt: bool,
     /// Only the edge–edge list was rebuilt this step (an edge became bent since the last
     /// list build).
     pub edge_list_rebuilt: bool,
@@ -150,6 +152,12 @@ struct EeCand {
     a: u32,
     b: u32,
 }
+
+/// One chunk of the vertex–triangle narrow phase: candidates, inner list, output, scratch.
+type VtChunkItem<'a> = (
+    (&'a mut Vec<VtCand>, &'a Vec<u32>),
+    (&'a mut Vec<Active>, &'a mut Vec<Cls>),
+);
 
 /// One force-carrying vertex–triangle pair: node `nodes[i]` receives `f[i]`.
 #[derive(Clone, Copy, Debug)]
@@ -288,6 +296,12 @@ pub struct SelfContact {
     vt_chunks: Vec<Vec<VtCand>>,
     vt_old_chunks: Vec<Vec<VtCand>>,
     vt_nchunks: usize,
+    /// Per chunk: indices into `vt_chunks[ci]` of the candidates within the inner radius
+    /// `gap + 2·inner margin` at the last inner refresh (ascending, so grouped by vertex).
+    vt_inner: Vec<Vec<u32>>,
+    /// Positions at the last inner refresh.
+    x_inner: Vec<P>,
+    inner_valid: bool,
     ee: Vec<EeCand>,
     ee_chunks: Vec<Vec<EeCand>>,
     act_chunks: Vec<Vec<Active>>,
@@ -393,6 +407,9 @@ impl SelfContact {
             vt_chunks: Vec::new(),
             vt_old_chunks: Vec::new(),
             vt_nchunks: 0,
+            vt_inner: Vec::new(),
+            x_inner: vec![[0.0; 3]; n_nodes],
+            inner_valid: false,
             ee: Vec::new(),
             ee_chunks: Vec::new(),
             act_chunks: Vec::new(),
@@ -582,27 +599,31 @@ impl SelfContact {
         //    value flags a non-finite position, looked up only then).
         let margin = self.margin();
         let small = n < SEQUENTIAL_BELOW;
-        let skin = |(xs, x0s): (&[P], &[P])| {
-            let mut m = 0.0f64;
-            for (x, x0) in xs.iter().zip(x0s) {
+        let skin = |((xs, x0s), x1s): ((&[P], &[P]), &[P])| {
+            let (mut m, mut mi) = (0.0f64, 0.0f64);
+            for ((x, x0), x1) in xs.iter().zip(x0s).zip(x1s) {
                 let d2 = (x[0] - x0[0]).powi(2) + (x[1] - x0[1]).powi(2) + (x[2] - x0[2]).powi(2);
+                let di = (x[0] - x1[0]).powi(2) + (x[1] - x1[1]).powi(2) + (x[2] - x1[2]).powi(2);
                 m = if d2.is_finite() {
                     m.max(d2)
                 } else {
                     f64::INFINITY
                 };
+                mi = mi.max(di);
             }
-            m
+            (m, mi)
         };
         // f64::max is associative and commutative: the same result for any split.
-        let worst = if small {
-            skin((positions, &self.x_ref))
+        let max2 = |a: (f64, f64), b: (f64, f64)| (a.0.max(b.0), a.1.max(b.1));
+        let (worst, worst_inner) = if small {
+            skin(((positions, &self.x_ref), &self.x_inner))
         } else {
             positions
                 .par_chunks(CHUNK)
                 .zip(self.x_ref.par_chunks(CHUNK))
+                .zip(self.x_inner.par_chunks(CHUNK))
                 .map(skin)
-                .reduce(|| 0.0, f64::max)
+                .reduce(|| (0.0, 0.0), max2)
         };
         if !worst.is_finite()
             && let Some(node) = positions
@@ -639,6 +660,11 @@ impl SelfContact {
             let r = self.gap + 2.0 * (margin + worst.sqrt());
             self.build_edge_list(positions, r);
             stats.edge_list_rebuilt = true;
+        }
+        let inner = self.opts.inner_margin_factor * self.gap;
+        if stats.list_rebuilt || !self.inner_valid || worst_inner > inner * inner {
+            self.refresh_inner(positions);
+            stats.inner_list_rebuilt = true;
         }
         stats.candidates = self.candidate_count();
         let t1 = Instant::now();
@@ -880,6 +906,46 @@ impl SelfContact {
         }
     }
 
+    /// Inner list: the vertex–triangle candidates closer than `gap + 2·inner margin` now;
+    /// the others forget their side (as a pair clearly apart does in the narrow phase).
+    fn refresh_inner(&mut self, positions: &[P]) {
+        self.x_inner.copy_from_slice(positions);
+        self.inner_valid = true;
+        let nvt = self.vt_nchunks;
+        if self.vt_inner.len() < nvt {
+            self.vt_inner.resize_with(nvt, Vec::new);
+        }
+        let r = self.gap + 2.0 * self.opts.inner_margin_factor * self.gap;
+        let tris = &self.triangles;
+        let x = |i: u32| Vector::from_array(positions[i as usize]);
+        let small = self.n_nodes < SEQUENTIAL_BELOW;
+        for_each_split!(
+            small,
+            self.vt_chunks[..nvt]
+                .iter_mut()
+                .zip(self.vt_inner[..nvt].iter_mut()),
+            self.vt_chunks[..nvt]
+                .par_iter_mut()
+                .zip(self.vt_inner[..nvt].par_iter_mut()),
+            |(cands, inner): (&mut Vec<VtCand>, &mut Vec<u32>)| {
+                inner.clear();
+                for (i, c) in cands.iter_mut().enumerate() {
+                    let p = x(c.v);
+                    let [a, b, cc] = tris[c.t as usize].map(x);
+                    let near = point_triangle_lower_bound(p, a, b, cc) < r && {
+                        let pt = point_triangle(p, a, b, cc);
+                        (p - pt.closest).length_squared() < r * r
+                    };
+                    if near {
+                        inner.push(i as u32);
+                    } else {
+                        c.side = 0;
+                    }
+                }
+            }
+        );
+    }
+
     fn narrow(&mut self, positions: &[P], forces_out: &mut [P], stats: &mut ContactStats) {
         let gap = self.gap;
         let nvt = self.vt_nchunks;
@@ -904,23 +970,28 @@ impl SelfContact {
             small,
             self.vt_chunks[..nvt]
                 .iter_mut()
-                .zip(act_vt.iter_mut())
-                .zip(self.cls_chunks[..nvt].iter_mut()),
+                .zip(self.vt_inner[..nvt].iter())
+                .zip(act_vt.iter_mut().zip(self.cls_chunks[..nvt].iter_mut())),
             self.vt_chunks[..nvt]
                 .par_iter_mut()
-                .zip(act_vt.par_iter_mut())
-                .zip(self.cls_chunks[..nvt].par_iter_mut()),
-            |((cands, out), cls): ((&mut Vec<VtCand>, &mut Vec<Active>), &mut Vec<Cls>)| {
+                .zip(self.vt_inner[..nvt].par_iter())
+                .zip(
+                    act_vt
+                        .par_iter_mut()
+                        .zip(self.cls_chunks[..nvt].par_iter_mut())
+                ),
+            |((cands, inner), (out, cls)): VtChunkItem<'_>| {
                 out.clear();
                 let mut g0 = 0;
-                while g0 < cands.len() {
-                    let v = cands[g0].v;
+                while g0 < inner.len() {
+                    let v = cands[inner[g0] as usize].v;
                     let mut g1 = g0 + 1;
-                    while g1 < cands.len() && cands[g1].v == v {
+                    while g1 < inner.len() && cands[inner[g1] as usize].v == v {
                         g1 += 1;
                     }
                     vertex_group(
-                        &mut cands[g0..g1],
+                        cands,
+                        &inner[g0..g1],
                         cls,
                         out,
                         &x,
@@ -1112,6 +1183,8 @@ enum Feature {
 /// Classification of one vertex–triangle candidate of a vertex group.
 #[derive(Clone, Copy, Debug)]
 struct Cls {
+    /// The candidate's triangle.
+    t: u32,
     feature: Feature,
     pt: PointTriangle,
     sep: Vector,
@@ -1146,6 +1219,7 @@ fn feature_of(pt: &PointTriangle, tri: &[u32; 3], tri_edges: &[u32; 3]) -> Featu
 #[allow(clippy::too_many_arguments)]
 fn vertex_group(
     cands: &mut [VtCand],
+    group: &[u32],
     cls: &mut Vec<Cls>,
     out: &mut Vec<Active>,
     x: &impl Fn(u32) -> Vector,
@@ -1155,10 +1229,11 @@ fn vertex_group(
     node_k: &[f64],
     gap: f64,
 ) {
-    let v = cands[0].v;
+    let v = cands[group[0] as usize].v;
     let p = x(v);
     cls.clear();
-    for c in cands.iter_mut() {
+    for &gi in group {
+        let c = &mut cands[gi as usize];
         let tri = tris[c.t as usize];
         let [a, b, cc] = tri.map(x);
         // Clearly apart (bounding sphere): no force, and the side is forgotten, to be taken
@@ -1167,6 +1242,7 @@ fn vertex_group(
         if point_triangle_lower_bound(p, a, b, cc) >= gap {
             c.side = 0;
             cls.push(Cls {
+                t: c.t,
                 feature: Feature::Far,
                 pt: PointTriangle {
                     bary: [0.0; 3],
@@ -1181,20 +1257,22 @@ fn vertex_group(
         let pt = point_triangle(p, a, b, cc);
         let sep = p - pt.closest;
         cls.push(Cls {
+            t: c.t,
             feature: feature_of(&pt, &tri, &tri_edges[c.t as usize]),
             pt,
             sep,
             dist: sep.length(),
         });
     }
-    for i in 0..cands.len() {
+    for (i, &gi) in group.iter().enumerate() {
         let Cls {
             feature,
             pt,
             sep,
             dist,
+            ..
         } = cls[i];
-        let c = &mut cands[i];
+        let c = &mut cands[gi as usize];
         let tri = tris[c.t as usize];
         let (d, u) = match feature {
             Feature::Far => continue,
@@ -1215,7 +1293,7 @@ fn vertex_group(
                     c.side = 0;
                     continue;
                 }
-                if dist <= 0.0 || !owns(i, feature, cands, cls, tris, edges) {
+                if dist <= 0.0 || !owns(i, feature, cls, tris, edges) {
                     continue;
                 }
                 (dist, sep / dist)
@@ -1247,14 +1325,7 @@ fn vertex_group(
 /// in its face or on another edge, that closer feature is the owner instead). The feature
 /// nearest to the vertex over the whole group always passes this test, so a vertex within the
 /// gap of the surface always has a pair.
-fn owns(
-    i: usize,
-    feature: Feature,
-    cands: &[VtCand],
-    cls: &[Cls],
-    tris: &[[u32; 3]],
-    edges: &[[u32; 2]],
-) -> bool {
+fn owns(i: usize, feature: Feature, cls: &[Cls], tris: &[[u32; 3]], edges: &[[u32; 2]]) -> bool {
     for (j, c) in cls.iter().enumerate() {
         if c.feature == feature {
             if j < i {
@@ -1265,7 +1336,7 @@ fn owns(
         if c.feature == Feature::Far {
             continue;
         }
-        let tri = &tris[cands[j].t as usize];
+        let tri = &tris[c.t as usize];
         let contains = match feature {
             Feature::Edge(e) => {
                 let [a, b] = edges[e as usize];
