@@ -5,7 +5,7 @@ use crate::criterion::WrinklingCriterion;
 use crate::isotropic::IsotropicElastic;
 use crate::law::{LawInput, MembraneLaw, MembraneResponse};
 use crate::orthotropic::Orthotropic;
-use crate::response::{isotropic_response, orthotropic_response};
+use crate::response::{isotropic_response, isotropic_stress, orthotropic_response};
 use crate::sf420::Sf420Film;
 
 pub use crate::cable::Cable;
@@ -124,5 +124,87 @@ impl MembraneLaw for FilmLaw {
             } => orthotropic_response(stiffness, *criterion, &input.strain),
             FilmLaw::Sf420(f) => f.respond(input),
         }
+    }
+
+    /// The isotropic laws skip the angle (their one `atan2`); the others return it anyway.
+    #[inline]
+    fn respond_stress(&self, input: &LawInput<'_>) -> MembraneResponse {
+        match self {
+            FilmLaw::Isotropic { young, poisson } => isotropic_stress(
+                &IsotropicElastic {
+                    young: *young,
+                    poisson: *poisson,
+                },
+                WrinklingCriterion::Mixed,
+                &input.strain,
+            ),
+            FilmLaw::IsotropicCriterion {
+                young,
+                poisson,
+                criterion,
+            } => isotropic_stress(
+                &IsotropicElastic {
+                    young: *young,
+                    poisson: *poisson,
+                },
+                *criterion,
+                &input.strain,
+            ),
+            _ => self.respond(input),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::law::{FilmState, StrainHistory};
+    use crate::principal::stress_angle;
+    use std::f64::consts::PI;
+
+    /// `respond_stress` gives the stress and state of `respond`, and the angle `respond` reports
+    /// is the major principal direction of that stress (what a solver recomputes for output).
+    #[test]
+    fn respond_stress_matches_respond_and_angle_is_the_stress_direction() {
+        let laws = [
+            FilmLaw::isotropic(250e6, 0.5),
+            FilmLaw::isotropic_with(250e6, 0.5, WrinklingCriterion::Strain),
+            FilmLaw::kang_im(
+                Orthotropic::from_engineering(300e6, 150e6, 0.4, 60e6).unwrap(),
+                WrinklingCriterion::Mixed,
+            ),
+            FilmLaw::sf420(273.0),
+        ];
+        let hist = StrainHistory::default();
+        let mut wrinkled = 0;
+        for law in &laws {
+            for k in 0..48 {
+                let phi = k as f64 * PI / 48.0 + 0.013;
+                let (s, c) = phi.sin_cos();
+                for (e1, e2) in [(2e-3, 1e-3), (2e-3, -3e-3), (-1e-3, -2e-3), (1e-3, -0.3e-3)] {
+                    let e = [
+                        e1 * c * c + e2 * s * s,
+                        e1 * s * s + e2 * c * c,
+                        2.0 * (e1 - e2) * s * c,
+                    ];
+                    let input = LawInput {
+                        strain: e,
+                        time: 10.0,
+                        history: &hist,
+                    };
+                    let full = law.respond(&input);
+                    let fast = law.respond_stress(&input);
+                    assert_eq!(full.stress, fast.stress, "{law:?} {e:?}");
+                    assert_eq!(full.state, fast.state);
+                    let d = (stress_angle(&full.stress) - full.wrinkle_angle).abs();
+                    assert!(d.min(PI - d) < 1e-9, "{law:?} {e:?}: {full:?}");
+                    wrinkled += usize::from(full.state == FilmState::Wrinkled);
+                }
+            }
+        }
+        assert!(
+            wrinkled > 100,
+            "the cases must include wrinkled states: {wrinkled}"
+        );
     }
 }

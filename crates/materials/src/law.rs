@@ -62,4 +62,14 @@ pub struct LawInput<'a> {
 pub trait MembraneLaw: Send + Sync {
     /// Stress, state and wrinkle angle for one strain.
     fn respond(&self, input: &LawInput<'_>) -> MembraneResponse;
+
+    /// Stress and state only, for a solver's step loop: `wrinkle_angle` may be left at 0. The
+    /// angle of every law here is the major principal direction of the returned stress (the
+    /// wrinkled stresses are uniaxial along the tension direction), so a caller that needs it for
+    /// output recovers it with [`crate::principal::stress_angle`] (to round-off; exactly for taut
+    /// and slack). A law whose angle is free (a by-product of its stress) keeps this default.
+    #[inline]
+    fn respond_stress(&self, input: &LawInput<'_>) -> MembraneResponse {
+        self.respond(input)
+    }
 }

@@ -48,7 +48,8 @@ fn frame(a11: f64, a22: f64, a12: f64) -> PrincipalFrame {
     let h = 0.5 * (a11 - a22);
     let radius = (h * h + a12 * a12).sqrt();
     let (cos2, sin2) = if radius > 0.0 {
-        (h / radius, a12 / radius)
+        let inv = 1.0 / radius;
+        (h * inv, a12 * inv)
     } else {
         (1.0, 0.0)
     };

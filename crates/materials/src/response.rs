@@ -35,6 +35,26 @@ pub fn isotropic_response(
     criterion: WrinklingCriterion,
     strain: &Voigt,
 ) -> MembraneResponse {
+    isotropic::<true>(law, criterion, strain)
+}
+
+/// [`isotropic_response`] without the angle (`wrinkle_angle = 0`, no `atan2`): the
+/// [`crate::MembraneLaw::respond_stress`] of the isotropic laws.
+#[inline]
+pub fn isotropic_stress(
+    law: &IsotropicElastic,
+    criterion: WrinklingCriterion,
+    strain: &Voigt,
+) -> MembraneResponse {
+    isotropic::<false>(law, criterion, strain)
+}
+
+#[inline(always)]
+fn isotropic<const ANGLE: bool>(
+    law: &IsotropicElastic,
+    criterion: WrinklingCriterion,
+    strain: &Voigt,
+) -> MembraneResponse {
     let trial = law.stress(strain);
     let ps = principal_stress_frame(&trial);
     let pe = principal_strain_frame(strain);
@@ -50,12 +70,12 @@ pub fn isotropic_response(
         FilmState::Taut if ps.minor > 0.0 => MembraneResponse {
             stress: trial,
             state: FilmState::Taut,
-            wrinkle_angle: stress_angle(&trial),
+            wrinkle_angle: if ANGLE { stress_angle(&trial) } else { 0.0 },
         },
         _ if pe.major > 0.0 => MembraneResponse {
             stress: miller_hedgepeth_stress_in(law.young, &pe),
             state: FilmState::Wrinkled,
-            wrinkle_angle: strain_angle(strain),
+            wrinkle_angle: if ANGLE { strain_angle(strain) } else { 0.0 },
         },
         _ => SLACK,
     }

@@ -3,6 +3,7 @@
 //! PROCEDURES.md §0 as an extra in-plane pressure `p = b1·ρ·c_d·L_e·ε̇_vol` (as PK2:
 //! `S_v = p·J·C⁻¹`, dissipating `A0·t·J·p·ε̇_vol ≥ 0`).
 
+use crate::materials::principal::stress_angle;
 use crate::materials::{FilmState, LawInput, MembraneLaw, StrainHistory, Voigt};
 use crate::model::{FilmSection, Model};
 
@@ -18,10 +19,22 @@ pub struct FilmOut {
     pub energy: f64,
     /// Viscous dissipation rate, W.
     pub viscous_power: f64,
-    /// Wrinkle / major stress angle from material axis 1, rad.
-    pub angle: f64,
     /// Taut, wrinkled or slack.
     pub state: FilmState,
+}
+
+impl FilmOut {
+    /// Wrinkle / major stress angle from material axis 1, rad, in [0, π); 0 when slack.
+    ///
+    /// The step loop asks the law for stress and state only ([`MembraneLaw::respond_stress`]:
+    /// the `atan2` of the angle was ~20 % of an isotropic triangle's cost), and the angle is
+    /// recovered here when it is wanted: every law's wrinkle angle is the major principal
+    /// direction of its stress (the wrinkled stress is uniaxial along the tension), exactly so
+    /// for taut and slack elements and to round-off for wrinkled ones.
+    #[inline]
+    pub fn angle(&self) -> f64 {
+        stress_angle(&self.stress)
+    }
 }
 
 /// Deformation gradient columns `F·e1`, `F·e2` from corner positions and `Dm⁻¹`.
@@ -74,7 +87,7 @@ pub fn film_kernel(
     let c22 = dot(&f[1], &f[1]);
     let c12 = dot(&f[0], &f[1]);
     let strain = [0.5 * (c11 - 1.0), 0.5 * (c22 - 1.0), c12];
-    let r = section.law.respond(&LawInput {
+    let r = section.law.respond_stress(&LawInput {
         strain,
         time,
         history,
@@ -124,7 +137,6 @@ pub fn film_kernel(
             strain,
             energy,
             viscous_power,
-            angle: r.wrinkle_angle,
             state: r.state,
         },
         out,

@@ -329,7 +329,7 @@ impl Simulation {
         (0..self.model.n_triangles())
             .map(|e| {
                 let o = &self.fields.tri[e];
-                element_stress(&self.model, &self.state.x, e, o.stress, o.state, o.angle)
+                element_stress(&self.model, &self.state.x, e, o.stress, o.state, o.angle())
             })
             .collect()
     }
