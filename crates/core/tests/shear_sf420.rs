@@ -4,8 +4,9 @@
 //! the 13 583 s hold does not change them).
 //!
 //! The full-size figures of docs/VALIDATION.md come from the ignored `sf420_validation_table`:
-//! `SF420_TRIANGLES=2000 cargo nextest run -p cleft-core --release --run-ignored only
-//! -E 'test(sf420_validation_table)' --no-capture`.
+//! `SF420_TRIANGLES=2000 SF420_CASES=sep,angles cargo test --release -p cleft-core --test
+//! shear_sf420 -- --ignored sf420_validation_table --nocapture` (~10 min; `cargo test`, because
+//! nextest's 600 s timeout stops it).
 
 use cleft_core::NoObserver;
 use cleft_core::materials::sf420::Superposition;

@@ -124,6 +124,18 @@ fn laws(c: &mut Criterion) {
         &two,
         FilmState::Wrinkled,
     );
+    let sep = FilmLaw::Sf420(Box::new(
+        cleft_materials::Sf420Film::new(293.0)
+            .with_superposition(cleft_materials::sf420::Superposition::Separate),
+    ));
+    bench_law(
+        c,
+        "sf420_separate_two_increments",
+        &sep,
+        &strains(0.05, -0.06),
+        &two,
+        FilmState::Wrinkled,
+    );
 }
 
 criterion_group!(benches, laws);
