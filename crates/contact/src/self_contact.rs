@@ -69,7 +69,8 @@ use crate::distance::{
     segment_segment_lower_bound,
 };
 use crate::edge_weight::{
-    RISE_ELIGIBLE, bend, bend_weight_gradient, bend_weight_of, edge_pair_weight, normal, rise,
+    RISE_ELIGIBLE, RISE_FULL, RISE_MIN, bend, bend_weight_gradient, bend_weight_of,
+    edge_pair_weight, normal,
 };
 use crate::intersect::exact_box;
 use crate::options::{ContactOptions, Stiffness};
@@ -312,7 +313,8 @@ pub struct SelfContact {
     /// Unit normals of the triangles and bend weights of the edges at the current step
     /// (filled only when there are edge–edge candidates).
     tri_normal: Vec<Vector>,
-    edge_rise: Vec<f64>,
+    /// Squared rise ρ² of every edge (∞ on a free edge), m².
+    edge_rise2: Vec<f64>,
     edge_bend: Vec<f64>,
     /// Edges taking part in the edge–edge broad phase: on, and with a rise above
     /// `RISE_ELIGIBLE·gap` (or free) at the last list build.
@@ -417,7 +419,7 @@ impl SelfContact {
             cls_chunks: Vec::new(),
             edge_flip,
             tri_normal: Vec::new(),
-            edge_rise: Vec::new(),
+            edge_rise2: Vec::new(),
             edge_bend: Vec::new(),
             edge_eligible: Vec::new(),
             eligible_edges: Vec::new(),
@@ -637,21 +639,7 @@ impl SelfContact {
         // edge–edge list.
         let mut ee_stale = false;
         if self.opts.edge_edge {
-            self.update_bends(positions);
-            if self.list_valid {
-                let (elig, bend) = (&self.edge_eligible, &self.edge_bend);
-                let edge_on = &self.masks.edge_on;
-                let bent_late = |e: usize| bend[e] > 0.0 && edge_on[e] && !elig[e];
-                let stale = if small {
-                    (0..bend.len()).any(bent_late)
-                } else {
-                    (0..bend.len())
-                        .into_par_iter()
-                        .with_min_len(CHUNK)
-                        .any(bent_late)
-                };
-                ee_stale = stale;
-            }
+            ee_stale = self.update_bends(positions);
         }
         if !self.list_valid || worst > margin * margin {
             stats.bvh_rebuilt = self.build_list(positions);
@@ -678,35 +666,64 @@ impl SelfContact {
 
     /// Unit normals of all triangles, then the rise `ρ` (m; ∞ on a free edge) and the bend
     /// weight of every edge (see [`crate::edge_weight`]).
-    fn update_bends(&mut self, positions: &[P]) {
+    fn update_bends(&mut self, positions: &[P]) -> bool {
         let tris = &self.triangles;
         let x = |i: u32| Vector::from_array(positions[i as usize]);
         fill_parallel(&mut self.tri_normal, tris.len(), |t| {
             let [a, b, c] = tris[t].map(x);
             normal(a, b, c).0
         });
+        let ne = self.edges.len();
+        self.edge_rise2.resize(ne, 0.0);
+        self.edge_bend.resize(ne, 0.0);
         let tn = &self.tri_normal;
         let edge_tris = &self.edge_tris;
         let edge_flip = &self.edge_flip;
         let edges = &self.edges;
-        fill_parallel(&mut self.edge_rise, edges.len(), |e| {
-            let [t1, t2] = edge_tris[e];
-            if t2 == u32::MAX {
-                return f64::INFINITY;
-            }
-            let c = bend(tn[t1 as usize], tn[t2 as usize], edge_flip[e]);
-            let [a, b] = edges[e];
-            rise(c, (x(b) - x(a)).length())
-        });
-        let rho = &self.edge_rise;
         let gap = self.gap;
-        fill_parallel(&mut self.edge_bend, edges.len(), |e| {
-            if rho[e].is_infinite() {
-                1.0
-            } else {
-                bend_weight_of(rho[e], gap)
+        let (r_min2, r_full2) = ((RISE_MIN * gap).powi(2), (RISE_FULL * gap).powi(2));
+        let check = self.list_valid && self.edge_eligible.len() == ne;
+        let (elig, on) = (&self.edge_eligible, &self.masks.edge_on);
+        // One pass per edge: squared rise ρ² = L²c/8 (no root unless the weight is in its
+        // ramp), weight, and whether an edge not eligible at the last list build is bent now.
+        let body = |(ci, (r2s, ws)): (usize, (&mut [f64], &mut [f64]))| {
+            let mut stale = false;
+            for (k, (r2, w)) in r2s.iter_mut().zip(ws.iter_mut()).enumerate() {
+                let e = ci * CHUNK + k;
+                let [t1, t2] = edge_tris[e];
+                if t2 == u32::MAX {
+                    (*r2, *w) = (f64::INFINITY, 1.0);
+                } else {
+                    let c = bend(tn[t1 as usize], tn[t2 as usize], edge_flip[e]).max(0.0);
+                    let [a, b] = edges[e];
+                    *r2 = 0.125 * (x(b) - x(a)).length_squared() * c;
+                    *w = if *r2 <= r_min2 {
+                        0.0
+                    } else if *r2 >= r_full2 {
+                        1.0
+                    } else {
+                        bend_weight_of(r2.sqrt(), gap)
+                    };
+                }
+                stale |= check && *w > 0.0 && on[e] && !elig[e];
             }
-        });
+            stale
+        };
+        if self.n_nodes < SEQUENTIAL_BELOW {
+            self.edge_rise2
+                .chunks_mut(CHUNK)
+                .zip(self.edge_bend.chunks_mut(CHUNK))
+                .enumerate()
+                .map(body)
+                .fold(false, |a, b| a | b)
+        } else {
+            self.edge_rise2
+                .par_chunks_mut(CHUNK)
+                .zip(self.edge_bend.par_chunks_mut(CHUNK))
+                .enumerate()
+                .map(body)
+                .reduce(|| false, |a, b| a | b)
+        }
     }
 
     /// Broad phase: refreshes the BVHs and rebuilds the candidate lists. Returns whether a
@@ -826,11 +843,11 @@ impl SelfContact {
         self.edge_eligible.clear();
         self.eligible_edges.clear();
         if self.opts.edge_edge {
-            let rho = &self.edge_rise;
+            let rho2 = &self.edge_rise2;
             let on = &self.masks.edge_on;
-            let r_min = RISE_ELIGIBLE * self.gap;
+            let r_min2 = (RISE_ELIGIBLE * self.gap).powi(2);
             self.edge_eligible
-                .extend((0..edges.len()).map(|e| on[e] && rho[e] > r_min));
+                .extend((0..edges.len()).map(|e| on[e] && rho2[e] > r_min2));
             self.eligible_edges
                 .extend((0..edges.len() as u32).filter(|&e| self.edge_eligible[e as usize]));
         } else {
