@@ -135,7 +135,7 @@ fn tendon_list<'py>(py: Python<'py>, forces: Vec<Vec<f64>>) -> PyResult<Bound<'p
 /// `_cleft.cleft_test(...)` → dict with `summary`, the arrays, `files`; see `cleft.cleft_test`
 /// for the arguments.
 #[pyfunction]
-#[pyo3(signature = (design, resolution, method, dp_bottom, gradient, gravity, start, pattern, raise_to, out, progress))]
+#[pyo3(signature = (design, resolution, method, dp_bottom, gradient, gravity, start, pattern, raise_to, contact, out, progress))]
 fn cleft_test<'py>(
     py: Python<'py>,
     design: &Bound<'py, PyAny>,
@@ -147,6 +147,7 @@ fn cleft_test<'py>(
     start: &str,
     pattern: Option<&str>,
     raise_to: Option<f64>,
+    contact: bool,
     out: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -171,6 +172,7 @@ fn cleft_test<'py>(
     }
     // the follow-up pressure has the range of the test load's Δp_D
     cfg.raise_dp_bottom = load_override(py, "raise_to", LoadField::DpBottom, raise_to)?;
+    cfg.contact = contact;
     let mut obs = PyProgress::new(progress);
     let run = py.detach(|| run_detached(&d, &cfg, out.as_deref(), &mut obs));
     if let Some(e) = obs.take_error() {

@@ -54,6 +54,7 @@ def cleft_test(
     start: str,
     pattern: Optional[str],
     raise_to: Optional[float],
+    contact: bool,
     out: Optional[str],
     progress: _Progress,
 ) -> Dict[str, Any]:

@@ -315,6 +315,7 @@ def cleft_test(
     start: str = "sector",
     pattern: Optional[str] = None,
     raise_to: Optional[float] = None,
+    contact: bool = True,
     out: Optional[Union[str, Path]] = None,
     progress: Optional[Progress] = None,
 ) -> CleftTestResult:
@@ -325,7 +326,9 @@ def cleft_test(
     ``gradient``, ``gravity``, ``pattern``: as for :func:`inflate`. ``method``: the solution
     method of the clefting steps, ``"quasi-static"`` or ``"explicit"``. ``start``: where the
     symmetric state is solved, ``"sector"`` (replicated) or ``"hull"``. ``raise_to``: after the
-    test, raise ``Δp_D`` to this value (Pa) and relax again. ``out``: a folder that receives
+    test, raise ``Δp_D`` to this value (Pa) and relax again. ``contact``: self-contact of the film
+    in the clefting steps (on by default, like ``--contact on``; off lets the hull pass through
+    itself). ``out``: a folder that receives
     ``cleft-test.mcap``, ``cleft-test_*.vtu`` + ``cleft-test.pvd``, the PNG figures and
     ``summary.json``. ``progress``: a callback, see the module docs.
 
@@ -344,6 +347,7 @@ def cleft_test(
         start,
         pattern,
         raise_to,
+        contact,
         None if out is None else str(out),
         progress,
     )
