@@ -5,7 +5,8 @@
 //!    more as a full hull with the bottom fitting fixed and the top fitting free to move
 //!    vertically, so that `V_sym` and the symmetric energies are those of the very model the test
 //!    runs on.
-//! 1. **Seed the cleft.** The film is pinned at a point `F` of the lower hull at a radial distance
+//! 1. **Seed the cleft.** The top fitting is held in place (translations fixed, rotations free)
+//!    for the rest of the test. The film is pinned at a point `F` of the lower hull at a radial distance
 //!    of one third of the equatorial tendon radius from the axis, on the crown line of lobe 0: the
 //!    node nearest to that point and its one-ring neighbours (the nodes sharing a triangle with
 //!    it), so the reaction is spread over a small patch rather than one node. The bottom fitting is
@@ -640,7 +641,16 @@ pub fn cleft_from_symmetric(
         let (f_node, patch) = seed_patch(b, &sim.state.x, &frame_sym, equator_radius);
         let z_f = sim.state.x[f_node as usize][2];
         sim.constraints.release_body(b.bottom);
-        *sim.constraints.body_mut(b.bottom) = BodyConstraint::free();
+        // The top fitting is held where it is (translations; rotations free, PHYSICS.md §6)
+        // through the test: with `F` pinned the hull can then only tilt about the line from `F`
+        // to the top fitting ("the hull tilts about F", PROCEDURES.md §3). Left free to rise, as
+        // in the symmetric inflation, the buoyant hull (net lift b·V − weight ≈ 420 N for
+        // nasa-b1) floats up by metres on the pin, and the bottom fitting ends far from the
+        // 0.26 m shift of the reference.
+        *sim.constraints.body_mut(b.top) = BodyConstraint {
+            translation: [AxisMotion::Fixed, AxisMotion::Fixed, AxisMotion::Fixed],
+            rotation: [AxisMotion::Free, AxisMotion::Free, AxisMotion::Free],
+        };
         sim.constraints.fix_all(&patch, &sim.state);
         sim.loads[pressure].load = Box::new(region_two_pressure(b, &sim, cfg, z_f));
         let s = run(&mut sim, b, "seed cleft", cfg, cfg.method, &mut history)?;
