@@ -979,6 +979,9 @@ impl SelfContact {
         let tri_edges = &self.tri_edges;
         let node_k = &self.node_k;
         let x = |i: u32| Vector::from_array(positions[i as usize]);
+        // Unit normals of this step (computed with the bends when edge–edge pairs are on).
+        let normals = (self.opts.edge_edge && self.tri_normal.len() == tris.len())
+            .then_some(self.tri_normal.as_slice());
 
         // Vertex–triangle, in chunks that start at a vertex's first candidate, so each
         // vertex's candidates are classified together (feature ownership, module docs).
@@ -1016,6 +1019,7 @@ impl SelfContact {
                         tri_edges,
                         edges,
                         node_k,
+                        normals,
                         gap,
                     );
                     g0 = g1;
@@ -1244,6 +1248,7 @@ fn vertex_group(
     tri_edges: &[[u32; 3]],
     edges: &[[u32; 2]],
     node_k: &[f64],
+    normals: Option<&[Vector]>,
     gap: f64,
 ) {
     let v = cands[group[0] as usize].v;
@@ -1253,32 +1258,25 @@ fn vertex_group(
         let c = &mut cands[gi as usize];
         let tri = tris[c.t as usize];
         let [a, b, cc] = tri.map(x);
-        // Clearly apart (bounding sphere): no force, and the side is forgotten, to be taken
-        // afresh when the pair comes closer (it cannot cross the face without coming within
-        // the gap first).
-        if point_triangle_lower_bound(p, a, b, cc) >= gap {
-            c.side = 0;
-            cls.push(Cls {
-                t: c.t,
-                feature: Feature::Far,
-                pt: PointTriangle {
-                    bary: [0.0; 3],
-                    closest: p,
-                    in_face: false,
-                },
-                sep: Vector::ZERO,
-                dist: f64::INFINITY,
-            });
-            continue;
-        }
         let pt = point_triangle(p, a, b, cc);
         let sep = p - pt.closest;
+        let dist = sep.length();
+        // Not within the gap: no force, and the side is forgotten, to be taken afresh when
+        // the pair comes closer (it cannot cross the face without coming within the gap
+        // first). Such a triangle has no say in ownership either: every feature it contains
+        // is at least as far, so none of them carries a force.
+        let feature = if dist >= gap {
+            c.side = 0;
+            Feature::Far
+        } else {
+            feature_of(&pt, &tri, &tri_edges[c.t as usize])
+        };
         cls.push(Cls {
             t: c.t,
-            feature: feature_of(&pt, &tri, &tri_edges[c.t as usize]),
+            feature,
             pt,
             sep,
-            dist: sep.length(),
+            dist,
         });
     }
     for (i, &gi) in group.iter().enumerate() {
@@ -1294,22 +1292,23 @@ fn vertex_group(
         let (d, u) = match feature {
             Feature::Far => continue,
             Feature::Face => {
-                let [a, b, cc] = tri.map(x);
-                let nrm = (b - a).cross(cc - a).normalize_or_zero();
+                let nrm = match normals {
+                    Some(n) => n[c.t as usize],
+                    None => {
+                        let [a, b, cc] = tri.map(x);
+                        normal(a, b, cc).0
+                    }
+                };
                 let h = nrm.dot(sep);
-                if (c.side == 0 || dist >= gap) && h != 0.0 {
+                if c.side == 0 && h != 0.0 {
                     c.side = if h > 0.0 { 1 } else { -1 };
                 }
                 let s = if c.side == 0 { 1.0 } else { c.side as f64 };
                 (s * h, nrm * s)
             }
             Feature::Edge(_) | Feature::Vertex(_) => {
-                if dist >= gap {
-                    // Outside the face region and the gap: forget the side (it may go round
-                    // the edge to the other side).
-                    c.side = 0;
-                    continue;
-                }
+                // Outside the face region (within the gap): the side is not used; it was
+                // forgotten when the pair was last farther than the gap.
                 if dist <= 0.0 || !owns(i, feature, cls, tris, edges) {
                     continue;
                 }

@@ -73,8 +73,8 @@ fn main() {
         .unwrap_or_else(|| vec![10_000, 54_400]);
     println!("rayon threads: {}", rayon::current_num_threads());
     println!(
-        "{:>8} {:>12} {:>12} {:>8} {:>10} {:>9}",
-        "tris", "element ms", "contact ms", "ratio", "active", "rebuilds"
+        "{:>8} {:>12} {:>12} {:>8} {:>10} {:>10} {:>10} {:>9}",
+        "tris", "element ms", "contact ms", "ratio", "broad ms", "narrow ms", "active", "rebuilds"
     );
     for target in sizes {
         let (n, m) = if target == 54_400 {
@@ -112,6 +112,7 @@ fn main() {
         contact.compute(&sim.state.x, &mut fc).unwrap();
         let steps = 400;
         let (mut te, mut tc) = (Duration::ZERO, Duration::ZERO);
+        let (mut tb, mut tn) = (Duration::ZERO, Duration::ZERO);
         let (mut rebuilds, mut active) = (0, 0);
         for s in 0..steps {
             let ph = 2.0 * std::f64::consts::PI * s as f64 / 200.0;
@@ -130,6 +131,8 @@ fn main() {
             let st = contact.compute(&sim.state.x, &mut fc).unwrap();
             tc += t.elapsed();
             rebuilds += st.list_rebuilt as usize;
+            tb += st.broad_phase;
+            tn += st.narrow_phase;
             active = st.active_pairs();
         }
         let (e, c) = (
@@ -137,11 +140,13 @@ fn main() {
             tc.as_secs_f64() * 1e3 / steps as f64,
         );
         println!(
-            "{:>8} {:>12.3} {:>12.3} {:>8.2} {:>10} {:>9}",
+            "{:>8} {:>12.3} {:>12.3} {:>8.2} {:>10.3} {:>10.3} {:>10} {:>9}",
             tris.len(),
             e,
             c,
             c / e,
+            tb.as_secs_f64() * 1e3 / steps as f64,
+            tn.as_secs_f64() * 1e3 / steps as f64,
             active,
             rebuilds
         );
