@@ -307,6 +307,10 @@ pub(crate) fn run(
             *p = o.state;
         }
         let mut ke_prev = 0.0;
+        // node part of the kinetic energy of the current velocities when it is known without a
+        // pass over the nodes (at rest: 0; after a kinetic-damping move: the sum kd_velocity
+        // made); None after a FIRE update
+        let mut ke_nodes: Option<f64> = Some(0.0);
         let mut it = 0u64;
         let mut since_mass = 0u64;
         // FIRE state
@@ -333,7 +337,7 @@ pub(crate) fn run(
                 }
             }
             // kinetic energy of the current velocities (fictitious masses)
-            let ke_now = kinetic(sim, &body_v);
+            let ke_now = kinetic(sim, &body_v, ke_nodes);
             if rel <= set.tolerance && ke_now <= set.kinetic_fraction * s.strain.abs().max(1e-300) {
                 break;
             }
@@ -407,10 +411,11 @@ pub(crate) fn run(
             }
             match set.algorithm {
                 Relaxation::KineticDamping => {
-                    let ke_new = kd_velocity(sim, &body_r, &mut body_v);
+                    let (ke_new, ke_new_nodes) = kd_velocity(sim, &body_r, &mut body_v);
                     if ke_new < ke_prev {
                         kd_reset(sim, &mut body_v);
                         ke_prev = 0.0;
+                        ke_nodes = Some(0.0);
                         if since_mass >= set.mass_update_interval {
                             update_masses(sim, set.mass_factor);
                             since_mass = 0;
@@ -418,6 +423,7 @@ pub(crate) fn run(
                     } else {
                         move_all(sim, &body_v, 1.0);
                         ke_prev = ke_new;
+                        ke_nodes = Some(ke_new_nodes);
                     }
                 }
                 Relaxation::Fire => {
@@ -438,6 +444,7 @@ pub(crate) fn run(
                     }
                     // semi-implicit Euler with step fire_dt
                     fire_step(sim, &body_r, &mut body_v, fire_dt);
+                    ke_nodes = None;
                     if since_mass >= set.mass_update_interval {
                         update_masses(sim, set.mass_factor);
                         since_mass = 0;
@@ -537,12 +544,18 @@ fn frame(
     });
 }
 
-fn kinetic(sim: &Simulation, body_v: &[([f64; 3], [f64; 3])]) -> f64 {
+/// Kinetic energy of the current velocities (fictitious masses): the free nodes' part `nodes`
+/// if the caller knows it, else summed here, plus the rigid bodies at the current positions.
+fn kinetic(sim: &Simulation, body_v: &[([f64; 3], [f64; 3])], nodes: Option<f64>) -> f64 {
     let ws = &sim.ws;
     let mut ke = 0.0;
-    for (a, v) in sim.state.v.iter().enumerate() {
-        if ws.mask[a] & 16 == 0 {
-            ke += 0.5 * ws.mass[a] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if let Some(k) = nodes {
+        ke = k;
+    } else {
+        for (a, v) in sim.state.v.iter().enumerate() {
+            if ws.mask[a] & 16 == 0 {
+                ke += 0.5 * ws.mass[a] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            }
         }
     }
     for (b, def) in sim.model.bodies.iter().enumerate() {
@@ -555,12 +568,12 @@ fn kinetic(sim: &Simulation, body_v: &[([f64; 3], [f64; 3])]) -> f64 {
     ke
 }
 
-/// `v += r/m` (Δt = 1); returns the new kinetic energy.
+/// `v += r/m` (Δt = 1); returns the new kinetic energy and its free-node part.
 fn kd_velocity(
     sim: &mut Simulation,
     body_r: &[([f64; 3], [f64; 3])],
     body_v: &mut [([f64; 3], [f64; 3])],
-) -> f64 {
+) -> (f64, f64) {
     let Simulation {
         model, state, ws, ..
     } = sim;
@@ -589,7 +602,8 @@ fn kd_velocity(
             }
             *part = [ke, 0.0, 0.0, 0.0];
         });
-    let mut ke: f64 = ws.node_partial.iter().map(|p| p[0]).sum();
+    let ke_nodes: f64 = ws.node_partial.iter().map(|p| p[0]).sum();
+    let mut ke = ke_nodes;
     for (b, def) in model.bodies.iter().enumerate() {
         let bm = body_mass(def, &state.bodies[b], &state.x, mass, 0.0);
         let (f, t) = body_r[b];
@@ -607,7 +621,7 @@ fn kd_velocity(
         ke += 0.5 * bm.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
             + 0.5 * (iw[0] * w[0] + iw[1] * w[1] + iw[2] * w[2]);
     }
-    ke
+    (ke, ke_nodes)
 }
 
 /// Kinetic-energy peak: move back to the peak, `x −= ½(v − r/m)`, and stop.
