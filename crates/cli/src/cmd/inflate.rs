@@ -163,30 +163,8 @@ pub fn run(a: InflateArgs) -> anyhow::Result<()> {
         }
     }
     if a.json {
-        let j = serde_json::json!({
-            "design": s.design,
-            "symmetry": match symmetry { Symmetry::HalfLobeSector => "sector", Symmetry::FullHull => "hull" },
-            "resolution": format!("{}x{}", res.divisions, res.half_lobe_triangles),
-            "dp_bottom_Pa": cfg.dp_bottom,
-            "gradient_Pa_m": cfg.gradient,
-            "gravity_m_s2": cfg.gravity,
-            "volume_m3": s.shape.volume_m3,
-            "strain_energy_J": s.strain.total_j,
-            "strain_energy_film_J": s.strain.film_j,
-            "strain_energy_tendon_J": s.strain.tendon_j,
-            "strain_energy_hull_check_J": hull_energy.total_j,
-            "height_m": s.shape.height_m,
-            "extent_m": s.shape.extent_m,
-            "max_radius_m": s.shape.max_radius_m,
-            "equator_tendon_force_N": s.equator_tendon_force_n,
-            "cyclic_asymmetry_m": s.cyclic_asymmetry_m,
-            "n_triangles": s.n_triangles,
-            "n_triangles_solved": s.n_triangles_solved,
-            "converged": s.converged,
-            "iterations": s.iterations,
-            "wall_s": s.wall_s,
-            "steps": s.steps,
-        });
+        // the same summary as the Python `cleft.inflate(...).summary` (core `summary_json`)
+        let j = inf.summary_json(&cfg, &hull_energy);
         println!("{}", serde_json::to_string_pretty(&j)?);
     } else {
         println!(
