@@ -15,14 +15,11 @@ use cleft_core::contact::{ContactOptions, SelfContact};
 use cleft_core::materials::FilmLaw;
 use cleft_core::{FilmSection, ModelBuilder, Simulation};
 
+/// Nodes, triangles and the flat reference (u, v) of every node.
+type Sheet = (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<[f64; 2]>);
+
 /// Folded sheet: nodes, triangles and the flat reference (u, v) of every node.
-fn folded(
-    n: usize,
-    m: usize,
-    h: f64,
-    sep: f64,
-    jitter: f64,
-) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<[f64; 2]>) {
+fn folded(n: usize, m: usize, h: f64, sep: f64, jitter: f64) -> Sheet {
     let nx = 2 * n;
     let fold = n as f64 * h;
     let (mut pos, mut uv) = (Vec::new(), Vec::new());
