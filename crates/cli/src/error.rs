@@ -22,5 +22,9 @@ pub fn input(msg: impl Into<String>) -> anyhow::Error {
 
 /// 2 when any error in the chain is bad input, else 1.
 pub fn exit_code(err: &anyhow::Error) -> i32 {
-    if err.chain().any(|e| e.is::<InputError>()) { 2 } else { 1 }
+    if err.chain().any(|e| e.is::<InputError>()) {
+        2
+    } else {
+        1
+    }
 }

@@ -12,11 +12,12 @@ use clap::{Args, ValueEnum};
 use cleft_core::CoreError;
 use cleft_core::cleft_test::figures::write_figures;
 use cleft_core::cleft_test::{CleftMethod, CleftTestConfig, cleft_from_symmetric, symmetric_start};
-use cleft_core::geometry::{Design, Resolution};
+use cleft_core::geometry::Design;
 use cleft_core::observer::{Observer, Observers};
 use cleft_core::procedure::inflate::Symmetry;
 use cleft_core::record_observer::{RecordObserver, RecordOptions};
 
+use crate::cmd::design_load::{DesignLoadArgs, finite};
 use crate::error;
 use crate::progress::Progress;
 
@@ -50,30 +51,15 @@ pub enum StartArg {
 /// Arguments of `cleft cleft-test`.
 #[derive(Args, Debug)]
 pub struct CleftTestArgs {
-    /// Design file (TOML), e.g. data/designs/nasa-b1.toml.
-    pub file: PathBuf,
-    /// Mesh: coarse (34x2), medium/thesis (68x2 per half lobe = 54 400 triangles for 200 lobes),
-    /// fine (68x4), or MxQ.
-    #[arg(long, default_value = "coarse")]
-    pub resolution: String,
-    /// Differential pressure at the bottom fitting, Pa (default: the design's test load).
-    #[arg(long)]
-    pub dp_bottom: Option<f64>,
-    /// Specific buoyancy b, Pa/m (default: the design's).
-    #[arg(long)]
-    pub gradient: Option<f64>,
-    /// Gravity, m/s² (default: the design's).
-    #[arg(long)]
-    pub gravity: Option<f64>,
+    /// Design, resolution and load.
+    #[command(flatten)]
+    pub design: DesignLoadArgs,
     /// Solution method of the clefting steps.
     #[arg(long, value_enum, default_value = "quasi-static")]
     pub method: MethodArg,
     /// Where the symmetric start is solved.
     #[arg(long, value_enum, default_value = "sector")]
     pub start: StartArg,
-    /// Alternative lobe pattern of the design file.
-    #[arg(long)]
-    pub pattern: Option<String>,
     /// Self-contact of the film in the clefting steps (off: the hull may pass through itself).
     #[arg(long, value_enum, default_value = "on")]
     pub contact: OnOff,
@@ -88,38 +74,12 @@ pub struct CleftTestArgs {
     pub json: bool,
 }
 
-fn finite(name: &str, v: f64, nonneg: bool) -> anyhow::Result<f64> {
-    if !v.is_finite() || (nonneg && v < 0.0) {
-        return Err(error::input(format!(
-            "{name} {v}: give a finite number{}",
-            if nonneg { " >= 0" } else { "" }
-        )));
-    }
-    Ok(v)
-}
-
 /// The test configuration from the arguments (shared by the CLI and its tests).
 pub fn config(a: &CleftTestArgs) -> anyhow::Result<(Design, CleftTestConfig)> {
-    let mut d = Design::load(&a.file).map_err(|e| error::input(e.to_string()))?;
-    if let Some(p) = &a.pattern {
-        d = d
-            .with_alternative(p)
-            .map_err(|e| error::input(e.to_string()))?;
-    }
-    let res: Resolution = a
-        .resolution
-        .parse()
-        .map_err(|e: cleft_core::geometry::MeshError| error::input(format!("--resolution: {e}")))?;
+    let (d, res) = a.design.design()?;
     let mut cfg = CleftTestConfig::for_design(&d, res);
-    if let Some(v) = a.dp_bottom {
-        cfg.dp_bottom = finite("--dp-bottom", v, false)?;
-    }
-    if let Some(v) = a.gradient {
-        cfg.gradient = finite("--gradient", v, true)?;
-    }
-    if let Some(v) = a.gravity {
-        cfg.gravity = finite("--gravity", v, true)?;
-    }
+    a.design
+        .apply_load(&mut cfg.dp_bottom, &mut cfg.gradient, &mut cfg.gravity)?;
     if let Some(v) = a.raise_to {
         cfg.raise_dp_bottom = Some(finite("--raise-to", v, false)?);
     }

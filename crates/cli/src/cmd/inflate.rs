@@ -10,13 +10,12 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use cleft_core::CoreError;
-use cleft_core::geometry::{Design, Resolution};
 use cleft_core::measure::strain_energy;
 use cleft_core::observer::{Frame, Observer, Observers};
 use cleft_core::procedure::inflate::{InflateConfig, Symmetry, inflate, prepare};
 use cleft_core::record_observer::{RecordObserver, RecordOptions};
 
-use crate::error;
+use crate::cmd::design_load::DesignLoadArgs;
 use crate::progress::Progress;
 
 /// Which part of the hull to solve.
@@ -31,27 +30,12 @@ pub enum SymmetryArg {
 /// Arguments of `cleft inflate`.
 #[derive(Args, Debug)]
 pub struct InflateArgs {
-    /// Design file (TOML).
-    pub file: PathBuf,
-    /// Mesh: coarse (34x2), medium (68x2), thesis (68x2 = 54 400 triangles for 200 lobes),
-    /// fine (68x4), or MxQ (divisions along the gore x triangles across half a lobe).
-    #[arg(long, default_value = "coarse")]
-    pub resolution: String,
-    /// Differential pressure at the bottom fitting, Pa (default: the design's test load).
-    #[arg(long)]
-    pub dp_bottom: Option<f64>,
-    /// Specific buoyancy b, Pa/m (default: the design's).
-    #[arg(long)]
-    pub gradient: Option<f64>,
-    /// Gravity, m/s² (default: the design's; 0 = off).
-    #[arg(long)]
-    pub gravity: Option<f64>,
+    /// Design, resolution and load.
+    #[command(flatten)]
+    pub design: DesignLoadArgs,
     /// Sector (default) or full hull.
     #[arg(long, value_enum, default_value = "sector")]
     pub symmetry: SymmetryArg,
-    /// Alternative lobe pattern of the design file.
-    #[arg(long)]
-    pub pattern: Option<String>,
     /// Constant-load restarts after the gradient step (proves convergence).
     #[arg(long, default_value_t = 0)]
     pub hold: usize,
@@ -63,42 +47,16 @@ pub struct InflateArgs {
     pub json: bool,
 }
 
-fn finite(name: &str, v: f64, nonneg: bool) -> anyhow::Result<f64> {
-    if !v.is_finite() || (nonneg && v < 0.0) {
-        return Err(error::input(format!(
-            "{name} {v}: give a finite number{}",
-            if nonneg { " >= 0" } else { "" }
-        )));
-    }
-    Ok(v)
-}
-
 /// Runs the command.
 pub fn run(a: InflateArgs) -> anyhow::Result<()> {
-    let mut d = Design::load(&a.file).map_err(|e| error::input(e.to_string()))?;
-    if let Some(p) = &a.pattern {
-        d = d
-            .with_alternative(p)
-            .map_err(|e| error::input(e.to_string()))?;
-    }
-    let res: Resolution = a
-        .resolution
-        .parse()
-        .map_err(|e: cleft_core::geometry::MeshError| error::input(format!("--resolution: {e}")))?;
+    let (d, res) = a.design.design()?;
     let symmetry = match a.symmetry {
         SymmetryArg::Sector => Symmetry::HalfLobeSector,
         SymmetryArg::Hull => Symmetry::FullHull,
     };
     let mut cfg = InflateConfig::for_design(&d, res, symmetry);
-    if let Some(v) = a.dp_bottom {
-        cfg.dp_bottom = finite("--dp-bottom", v, false)?;
-    }
-    if let Some(v) = a.gradient {
-        cfg.gradient = finite("--gradient", v, true)?;
-    }
-    if let Some(v) = a.gravity {
-        cfg.gravity = finite("--gravity", v, true)?;
-    }
+    a.design
+        .apply_load(&mut cfg.dp_bottom, &mut cfg.gradient, &mut cfg.gravity)?;
     cfg.hold_steps = a.hold;
 
     let mut progress = Progress::new(a.json);

@@ -127,24 +127,8 @@ impl CleftTestConfig {
     }
 }
 
-/// One step of the test, summarised.
-#[derive(Clone, Debug, Serialize)]
-pub struct CleftStepSummary {
-    /// Step name.
-    pub name: String,
-    /// Reached its tolerance (quasi-static) or finished its time (explicit).
-    pub converged: bool,
-    /// Iterations or time steps.
-    pub iterations: u64,
-    /// Final relative residual (quasi-static).
-    pub residual: Option<f64>,
-    /// Hull volume at the end of the step, m³.
-    pub volume_m3: f64,
-    /// Strain energy at the end of the step, J.
-    pub strain_energy_j: f64,
-    /// Wall time, s.
-    pub wall_s: f64,
-}
+/// One step of the test, summarised: the same record as an inflation step.
+pub use crate::procedure::inflate::InflateStep as CleftStepSummary;
 
 /// The figures of a clefting test (the CLI's `--json` keys are these names).
 #[derive(Clone, Debug, Serialize)]

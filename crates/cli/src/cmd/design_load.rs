@@ -1,0 +1,79 @@
+//! The design-file and test-load arguments shared by `cleft inflate` and `cleft cleft-test`.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use cleft_core::geometry::{Design, MeshError, Resolution};
+
+use crate::error;
+
+/// A design file, its mesh resolution and overrides of its test load.
+#[derive(Args, Debug)]
+pub struct DesignLoadArgs {
+    /// Design file (TOML), e.g. data/designs/nasa-b1.toml.
+    pub file: PathBuf,
+    /// Mesh: coarse (34x2), medium (68x2), thesis (68x2 = 54 400 triangles for 200 lobes),
+    /// fine (68x4), or MxQ (divisions along the gore x triangles across half a lobe).
+    #[arg(long, default_value = "coarse")]
+    pub resolution: String,
+    /// Differential pressure at the bottom fitting, Pa (default: the design's test load).
+    #[arg(long)]
+    pub dp_bottom: Option<f64>,
+    /// Specific buoyancy b, Pa/m (default: the design's).
+    #[arg(long)]
+    pub gradient: Option<f64>,
+    /// Gravity, m/s² (default: the design's; 0 = off).
+    #[arg(long)]
+    pub gravity: Option<f64>,
+    /// Alternative lobe pattern of the design file.
+    #[arg(long)]
+    pub pattern: Option<String>,
+}
+
+/// `v` if finite (and ≥ 0 when `nonneg`), else an input error naming the flag.
+pub fn finite(name: &str, v: f64, nonneg: bool) -> anyhow::Result<f64> {
+    if !v.is_finite() || (nonneg && v < 0.0) {
+        return Err(error::input(format!(
+            "{name} {v}: give a finite number{}",
+            if nonneg { " >= 0" } else { "" }
+        )));
+    }
+    Ok(v)
+}
+
+impl DesignLoadArgs {
+    /// The design (with the alternative pattern, if any) and the resolution; bad input names the
+    /// file, field or flag.
+    pub fn design(&self) -> anyhow::Result<(Design, Resolution)> {
+        let mut d = Design::load(&self.file).map_err(|e| error::input(e.to_string()))?;
+        if let Some(p) = &self.pattern {
+            d = d
+                .with_alternative(p)
+                .map_err(|e| error::input(e.to_string()))?;
+        }
+        let res: Resolution = self
+            .resolution
+            .parse()
+            .map_err(|e: MeshError| error::input(format!("--resolution: {e}")))?;
+        Ok((d, res))
+    }
+
+    /// Overrides `(Δp_D, b, g)` with the flags given.
+    pub fn apply_load(
+        &self,
+        dp_bottom: &mut f64,
+        gradient: &mut f64,
+        gravity: &mut f64,
+    ) -> anyhow::Result<()> {
+        if let Some(v) = self.dp_bottom {
+            *dp_bottom = finite("--dp-bottom", v, false)?;
+        }
+        if let Some(v) = self.gradient {
+            *gradient = finite("--gradient", v, true)?;
+        }
+        if let Some(v) = self.gravity {
+            *gravity = finite("--gravity", v, true)?;
+        }
+        Ok(())
+    }
+}
