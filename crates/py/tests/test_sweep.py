@@ -3,8 +3,8 @@
 The runner used here is a real but cheap function (Farley's CF and Calladine's parameter from
 cleft.analysis, evaluated on the swept design), so these tests prove the sweep machinery —
 grid expansion, overrides, pickling to other processes, result order and tables — against
-REFERENCE.md values. The sweep of real clefting tests (`cleft.cleft_test` on a coarse balloon,
-3 points on a Dask LocalCluster) is added when the native clefting-test API lands.
+REFERENCE.md values. `test_clefting_sweep_on_dask_local_cluster` then sweeps the real clefting
+test (`cleft.cleft_test`, the default runner) of the coarse test balloon on a Dask LocalCluster.
 """
 
 import os
@@ -19,7 +19,8 @@ from cleft.errors import CleftError, InputError
 from cleft.sweep import apply_overrides, grid_points, load_design
 from cleft.sweep import sweep as run_sweep
 
-DESIGN = Path(__file__).resolve().parents[3] / "data" / "designs" / "nasa-b1.toml"
+DESIGNS = Path(__file__).resolve().parents[3] / "data" / "designs"
+DESIGN = DESIGNS / "nasa-b1.toml"
 # A design dict in the layout of data/designs/*.toml, with a list to test index paths.
 BASE = {
     "name": "test-design",
@@ -36,6 +37,7 @@ def farley_runner(design, extra=0.0):
         "CF": analysis.farley_cf(n, a, degrees=True) + extra,
         "calladine": analysis.calladine(n, a, degrees=True),
         "pid": os.getpid(),
+        "rayon_threads": os.environ.get("RAYON_NUM_THREADS"),
     }
 
 
@@ -105,6 +107,39 @@ def test_sweep_default_process_pool_order_and_values():
     assert rows[3]["CF"] == pytest.approx(34.965, rel=1e-4)  # REFERENCE Farley CF
     assert rows[0]["calladine"] == pytest.approx(181.0, rel=1e-2)  # REFERENCE Calladine n=200, 55°
     assert all(r["pid"] != os.getpid() for r in rows)  # ran in other processes
+    # one rayon thread per worker unless the caller chose otherwise (sweep's module docs)
+    assert all(r["rayon_threads"] == os.environ.get("RAYON_NUM_THREADS", "1") for r in rows)
+
+
+# Run in a fresh interpreter with a time limit, so that a hang fails instead of blocking pytest.
+_AFTER_THE_SOLVER = """
+import sys, cleft
+d = sys.argv[1]
+direct = cleft.inflate(d, resolution="12x2").summary  # the solver (and rayon's pool) runs here first
+rows = cleft.sweep(d, {"test_load.dp_bottom_pa": [10.0]}, runner=cleft.inflate,
+                   options={"resolution": "12x2"}, max_workers=1)
+assert rows[0]["volume_m3"] == direct["volume_m3"], (rows[0]["volume_m3"], direct["volume_m3"])
+print("ok")
+"""
+
+
+def test_default_pool_works_after_the_solver_ran_in_this_process():
+    # A forked worker of a process whose rayon pool is running inherits the pool without its
+    # threads and waits forever; the default pool spawns its workers instead.
+    import signal
+    import subprocess
+    import sys
+
+    p = subprocess.Popen([sys.executable, "-c", _AFTER_THE_SOLVER, str(DESIGNS / "test-48.toml")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)
+    try:
+        out, err = p.communicate(timeout=120)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)  # the script and its pool's worker
+        p.communicate()
+        pytest.fail("the sweep's default process pool hung after the solver had run in the parent")
+    assert p.returncode == 0 and out.strip() == "ok", err
 
 
 def test_sweep_errors_recorded_or_raised():
@@ -126,9 +161,8 @@ def test_default_runner_is_resolved_lazily():
 
 
 def test_sweep_on_dask_local_cluster():
-    """A 3-point sweep on a Dask LocalCluster with two worker processes (the machinery; the
-    3-point clefting-test sweep of a coarse balloon replaces the runner when the native API
-    lands)."""
+    """A 3-point sweep of a cheap runner on a Dask LocalCluster with two worker processes (the
+    machinery: shipping a test-module runner by value, order, the pandas table)."""
     distributed = pytest.importorskip("distributed")
     pd = pytest.importorskip("pandas")
     import sys
@@ -159,3 +193,58 @@ def test_sweep_on_dask_local_cluster():
     for i, p in enumerate(grid):
         cf = analysis.farley_cf(p["lobes"], p["pattern.alpha_eq_deg"], degrees=True)
         assert df.loc[i, "CF"] == cf
+
+
+def _without_wall_time(summary):
+    """A clefting-test summary without its wall-clock times (top level and per step), the only
+    fields that may differ between two runs of the same case."""
+    out = {k: v for k, v in summary.items() if k != "wall_s"}
+    out["steps"] = [{k: v for k, v in st.items() if k != "wall_s"} for st in summary["steps"]]
+    return out
+
+
+def test_clefting_sweep_on_dask_local_cluster():
+    """Issue 7 item 4: a 3-point sweep of the real clefting test (the default runner,
+    ``cleft.cleft_test``) of the coarse test balloon (test-48 at 12x2, the mesh of
+    conftest.test48_cleft) on a Dask LocalCluster of two single-threaded worker processes.
+
+    Each worker gets RAYON_NUM_THREADS=1: with the default (one rayon thread per core) two
+    workers on a 2-core machine run four busy threads on two cores and a point takes several
+    times longer. The solver's parallel sums give the same bits for any thread count, so the
+    direct call below (in this process, default thread count) must reproduce a worker's result
+    exactly.
+    """
+    distributed = pytest.importorskip("distributed")
+    design = DESIGNS / "test-48.toml"
+    dps = [10.0, 11.0, 12.0]  # Pa, test_load.dp_bottom_pa (the design's own value is 10)
+    options = {"resolution": "12x2"}
+    with distributed.LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        env={"RAYON_NUM_THREADS": "1"},
+    ) as cluster, distributed.Client(cluster) as client:
+        threads = client.run(lambda: os.environ.get("RAYON_NUM_THREADS"))
+        assert sorted(threads.values()) == ["1", "1"]
+        rows = run_sweep(design, {"test_load.dp_bottom_pa": dps}, client, options=options)
+    assert [r["test_load.dp_bottom_pa"] for r in rows] == dps
+    assert [r["point"] for r in rows] == [0, 1, 2]
+    for r in rows:
+        assert r["converged"] is True and r["design"] == "test-48"
+        # CF6 is the percentage volume change of the clefting test (PHYSICS.md §10),
+        # recomputed from the two volumes the row reports, and the verdict its 0.8 threshold
+        assert r["CF6"] == pytest.approx((r["V_cleft_m3"] / r["V_sym_m3"] - 1) * 100, rel=1e-9, abs=1e-12)
+        assert r["clefted"] == (r["CF6"] > 0.8)
+        # the flat-facet test balloon deploys: a flat facet (α = θ) has no lobe to fold into a
+        # cleft and redeploys (PROCEDURES.md §4); even the lobed nasa-b4 only reaches CF6 0.008
+        # (REFERENCE.md)
+        assert r["CF6"] < 0.8 and r["clefted"] is False
+    # more pressure stretches the film: the symmetric volume grows with Δp_D
+    v_sym = [r["V_sym_m3"] for r in rows]
+    assert v_sym[0] < v_sym[1] < v_sym[2]
+    # determinism across processes and thread counts: the last point again, directly, with the
+    # pressure as an argument instead of a design override
+    direct = cleft.cleft_test(design, dp_bottom=dps[-1], **options).summary
+    row = {k: v for k, v in rows[-1].items() if k not in ("test_load.dp_bottom_pa", "point")}
+    assert _without_wall_time(row) == _without_wall_time(direct)

@@ -16,6 +16,14 @@
   ``.result()``: a :class:`concurrent.futures.ProcessPoolExecutor` (the default, created and shut
   down here), a ``ThreadPoolExecutor``, or a ``dask.distributed.Client`` (its ``submit`` has the
   same shape), so a sweep runs on a cluster unchanged.
+* The default pool starts its workers with ``spawn``, never ``fork``: a forked child of a process
+  that has already run the solver inherits rayon's thread pool without its threads and waits
+  for them forever (the sweep hangs). Its workers run the solver on one rayon thread each
+  (``RAYON_NUM_THREADS=1`` unless already set): the pool already runs one point per core, and
+  more threads than cores make every point several times slower; the results are the same bits
+  for any thread count. For your own executor pass ``mp_context=multiprocessing.get_context(
+  "spawn")`` (Dask's workers are spawned already) and set ``RAYON_NUM_THREADS=1`` in the
+  workers' environment (``LocalCluster(env={"RAYON_NUM_THREADS": "1"})``).
 * ``runner(design, **options)`` runs one point; the default is the native clefting test
   ``cleft.cleft_test``, looked up when the sweep is called (so this module imports without the
   native module). A custom runner must be picklable (a module-level function) to go to other
@@ -141,6 +149,14 @@ def grid_points(grid: Grid) -> List[Dict[str, Any]]:
     return [dict(p) for p in points]
 
 
+def _single_threaded_worker() -> None:
+    """Initializer of the default pool's workers: one rayon thread per point (see the module
+    docs). Read by rayon when the solver first runs in the worker, so it is set before that."""
+    import os
+
+    os.environ.setdefault("RAYON_NUM_THREADS", "1")
+
+
 def _default_runner() -> Callable[..., Any]:
     """The native clefting test, resolved at call time."""
     import cleft
@@ -219,9 +235,14 @@ def sweep(
 
     own = executor is None
     if own:
+        import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
-        executor = ProcessPoolExecutor(max_workers=max_workers)
+        executor = ProcessPoolExecutor(
+            max_workers=max_workers,
+            mp_context=multiprocessing.get_context("spawn"),
+            initializer=_single_threaded_worker,
+        )
     elif not callable(getattr(executor, "submit", None)):
         raise InputError(
             f"a {type(executor).__name__} has no submit(); pass a concurrent.futures executor "
