@@ -15,6 +15,7 @@ use cleft_core::cleft_test::{CleftMethod, CleftTestConfig, cleft_from_symmetric,
 use cleft_core::geometry::Design;
 use cleft_core::observer::{Observer, Observers};
 use cleft_core::procedure::inflate::Symmetry;
+use cleft_core::record::{Field, Topology, VtuSeries};
 use cleft_core::record_observer::{RecordObserver, RecordOptions};
 
 use crate::cmd::design_load::{DesignLoadArgs, finite};
@@ -170,6 +171,7 @@ pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
     }
     if let Some(dir) = &a.out {
         write_figures(&test, dir)?;
+        write_end_states(&test, dir)?;
         let tmp = dir.join("summary.json.partial");
         std::fs::write(&tmp, serde_json::to_string_pretty(&json)?)?;
         std::fs::rename(&tmp, dir.join("summary.json"))?;
@@ -224,5 +226,36 @@ pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
     if !s.converged {
         anyhow::bail!("the clefting test did not converge (see the steps above)");
     }
+    Ok(())
+}
+
+/// `end-states.pvd` with two frames — the symmetric state (time 0) and the end of the test (time
+/// 1) — carrying the true meridional and hoop stress per triangle, so both end states open in
+/// ParaView whatever the recording's frame thinning kept.
+fn write_end_states(
+    test: &cleft_core::cleft_test::CleftTest,
+    dir: &std::path::Path,
+) -> anyhow::Result<()> {
+    let mesh = &test.balloon.mesh;
+    let topo = Topology {
+        n_nodes: mesh.n_nodes(),
+        triangles: &mesh.triangles,
+        bars: &mesh.bars,
+    };
+    let mut series = VtuSeries::create(dir, "end-states", topo)?;
+    let f = &test.fields;
+    for (k, (x, stress)) in [(&f.x_sym, &f.stress_sym), (&f.x_cleft, &f.stress_cleft)]
+        .into_iter()
+        .enumerate()
+    {
+        let merid: Vec<f64> = stress.iter().map(|s| s[0]).collect();
+        let hoop: Vec<f64> = stress.iter().map(|s| s[1]).collect();
+        let film = [
+            Field::scalar("sigma_meridional_Pa", &merid),
+            Field::scalar("sigma_hoop_Pa", &hoop),
+        ];
+        series.write_frame(k as f64, k as u64, x, &[], &film, &[])?;
+    }
+    series.finish()?;
     Ok(())
 }

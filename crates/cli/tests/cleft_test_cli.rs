@@ -1,0 +1,86 @@
+//! `cleft cleft-test` end to end on the 48-lobe test balloon: the JSON keys of issue 6, CF6 from
+//! the two volumes, the files of the output folder (MCAP, both end states as VTU, the PNG figures,
+//! summary.json), and bad input exits with code 2 naming the flag.
+
+use std::process::Command;
+
+fn design() -> String {
+    concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/designs/test-48.toml"
+    )
+    .to_string()
+}
+
+#[test]
+fn cleft_test_json_and_output_folder() {
+    let out = std::env::temp_dir().join(format!("cleft-cli-cleft-test-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let o = Command::new(env!("CARGO_BIN_EXE_cleft"))
+        .args([
+            "cleft-test",
+            &design(),
+            "--resolution",
+            "12x2",
+            "--json",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "V_sym_m3",
+        "V_cleft_m3",
+        "CF6",
+        "clefted",
+        "lobes_ingested",
+        "delta_strain_energy_J",
+        "delta_total_potential_J",
+        "bottom_fitting_shift_m",
+        "intersections",
+        "converged",
+        "wall_s",
+    ] {
+        assert!(j.get(key).is_some(), "missing {key}");
+    }
+    let (vs, vc) = (
+        j["V_sym_m3"].as_f64().unwrap(),
+        j["V_cleft_m3"].as_f64().unwrap(),
+    );
+    assert!((j["CF6"].as_f64().unwrap() - (vc / vs - 1.0) * 100.0).abs() < 1e-12);
+    assert_eq!(
+        j["clefted"].as_bool().unwrap(),
+        j["CF6"].as_f64().unwrap() > 0.8
+    );
+    assert_eq!(j["intersections"], 0);
+    for f in [
+        "cleft-test.mcap",
+        "cleft-test.pvd",
+        "end-states.pvd",
+        "summary.json",
+        "meridional_stress.png",
+        "hoop_stress.png",
+        "delta_r.png",
+        "tendon_forces.png",
+        "energy_history.png",
+    ] {
+        assert!(out.join(f).is_file(), "missing {f}");
+    }
+    let pvd = std::fs::read_to_string(out.join("end-states.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 2);
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["CF6"], j["CF6"]);
+}
+
+#[test]
+fn bad_resolution_exits_2_naming_the_flag() {
+    let o = Command::new(env!("CARGO_BIN_EXE_cleft"))
+        .args(["cleft-test", &design(), "--resolution", "3x3"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--resolution"));
+}
