@@ -2,11 +2,34 @@
 
 from __future__ import annotations
 
+import os
+import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
 
-DESIGNS = Path(__file__).resolve().parents[3] / "data" / "designs"
+ROOT = Path(__file__).resolve().parents[3]
+DESIGNS = ROOT / "data" / "designs"
+
+
+@pytest.fixture(scope="session")
+def sample_dir(tmp_path_factory):
+    """The run files of crates/record/examples/write_sample.rs: $CLEFT_SAMPLE_DIR (scripts/test-all
+    writes it once), else written here with cargo; skipped only where cargo is missing."""
+    pre = os.environ.get("CLEFT_SAMPLE_DIR")
+    if pre and (Path(pre) / "sample.mcap").exists():
+        return Path(pre)
+    if shutil.which("cargo") is None:
+        pytest.skip("cargo is not available to build and run the write_sample example")
+    out = tmp_path_factory.mktemp("sample")
+    subprocess.run(
+        ["cargo", "run", "-q", "-p", "cleft-record", "--example", "write_sample", "--", str(out)],
+        cwd=ROOT,
+        check=True,
+        timeout=900,
+    )
+    return out
 
 
 @pytest.fixture(scope="session")

@@ -6,9 +6,6 @@ The sample is produced with `cargo run -p cleft-record --example write_sample --
 (or taken from $CLEFT_SAMPLE_DIR if set); the tests are skipped only where cargo is missing.
 """
 
-import os
-import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -19,23 +16,6 @@ from cleft.errors import InputError
 
 ROOT = Path(__file__).resolve().parents[3]
 NT, NZ, FRAMES = 8, 3, 3
-
-
-@pytest.fixture(scope="module")
-def sample_dir(tmp_path_factory):
-    pre = os.environ.get("CLEFT_SAMPLE_DIR")
-    if pre and (Path(pre) / "sample.mcap").exists():
-        return Path(pre)
-    if shutil.which("cargo") is None:
-        pytest.skip("cargo is not available to write the sample run file")
-    out = tmp_path_factory.mktemp("sample")
-    subprocess.run(
-        ["cargo", "run", "-q", "-p", "cleft-record", "--example", "write_sample", "--", str(out)],
-        cwd=ROOT,
-        check=True,
-        timeout=900,
-    )
-    return out
 
 
 @pytest.fixture(scope="module")

@@ -10,9 +10,6 @@ Skipped only when cargo is unavailable.
 """
 
 import json
-import os
-import shutil
-import subprocess
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -22,23 +19,6 @@ import pytest
 ROOT = Path(__file__).resolve().parents[3]
 NT, NZ, FRAMES = 8, 3, 3
 N_NODES, N_TRI, N_BARS = NT * NZ, 2 * NT * (NZ - 1), NT * (NZ - 1)
-
-
-@pytest.fixture(scope="module")
-def sample_dir(tmp_path_factory):
-    pre = os.environ.get("CLEFT_SAMPLE_DIR")
-    if pre and (Path(pre) / "sample.mcap").exists():
-        return Path(pre)
-    if shutil.which("cargo") is None:
-        pytest.skip("cargo is not available to build and run the write_sample example")
-    out = tmp_path_factory.mktemp("record_sample")
-    subprocess.run(
-        ["cargo", "run", "-q", "-p", "cleft-record", "--example", "write_sample", "--", str(out)],
-        cwd=ROOT,
-        check=True,
-        timeout=900,
-    )
-    return out
 
 
 def positions(f):
