@@ -16,7 +16,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[3]
 NT, NZ, FRAMES = 8, 3, 3
 N_NODES, N_TRI, N_BARS = NT * NZ, 2 * NT * (NZ - 1), NT * (NZ - 1)
 
