@@ -11,7 +11,6 @@ Skipped only when cargo is unavailable.
 
 import json
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import numpy as np
 import pytest
