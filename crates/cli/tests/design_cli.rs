@@ -126,6 +126,13 @@ fn bulge_angle_of_180_degrees_or_more_is_rejected_naming_the_field() {
 }
 
 #[test]
+fn negative_fitting_mass_is_rejected_naming_the_field() {
+    let (code, err) = run_bad("fm", "[test_load]", "[fittings]\nmass_kg = -2\n[test_load]");
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("fittings.mass_kg"), "{err}");
+}
+
+#[test]
 fn zero_lobes_is_rejected_naming_the_field() {
     let (code, err) = run_bad("n0", "lobes = 200", "lobes = 0");
     assert_eq!(code, Some(2), "{err}");

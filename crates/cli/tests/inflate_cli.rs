@@ -86,6 +86,7 @@ fn inflate_bad_input_exits_2() {
         vec!["--resolution", "12x3"],
         vec!["--gradient", "-1"],
         vec!["--pattern", "nope"],
+        vec!["--fitting-mass", "-1"],
     ] {
         let mut a = vec!["inflate", f.as_str()];
         a.extend(args.iter());

@@ -94,6 +94,21 @@ pub struct TestLoad {
     pub gravity_m_s2: f64,
 }
 
+/// `[fittings]` (optional): the two rigid end fittings' own properties.
+///
+/// The reference data (`balloons.csv`) give the fitting radius but no mass, so the default is
+/// a massless fitting whose tied rim nodes carry the film's and tendons' lumped mass. A real
+/// fitting (a metal ring with its load tapes, a payload hook) weighs kilograms; in the
+/// clefting test the released bottom fitting's weight is what holds it down against the
+/// tendons, so give it when it is known.
+#[derive(Debug, Clone, Copy, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Fittings {
+    /// Own mass of each end fitting (kg); default 0.
+    #[serde(default)]
+    pub mass_kg: f64,
+}
+
 /// The file as written.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -123,6 +138,9 @@ pub struct DesignFile {
     pub film: Film,
     /// Tendon properties.
     pub tendon: Tendon,
+    /// End fittings (optional table; default: massless).
+    #[serde(default)]
+    pub fittings: Fittings,
     /// Test load.
     pub test_load: TestLoad,
 }
@@ -154,6 +172,8 @@ pub struct Design {
     pub film: Film,
     /// Tendons.
     pub tendon: Tendon,
+    /// End fittings.
+    pub fittings: Fittings,
     /// Test load.
     pub load: TestLoad,
 }
@@ -374,6 +394,14 @@ impl Design {
             f64::INFINITY,
             "give the tendon mass per length in kg/m (positive), e.g. 0.006",
         )?;
+        check_range(
+            file,
+            "fittings.mass_kg",
+            raw.fittings.mass_kg,
+            -1e-300,
+            1e6,
+            "give each end fitting's own mass in kg, >= 0 (0 = massless, the default)",
+        )?;
         let l = &raw.test_load;
         check_range(
             file,
@@ -413,6 +441,7 @@ impl Design {
             reference: raw.reference,
             film: raw.film,
             tendon: raw.tendon,
+            fittings: raw.fittings,
             load: raw.test_load,
         };
         d.pattern = d.validate_pattern(&raw.pattern, "pattern")?;
@@ -715,6 +744,28 @@ gravity_m_s2 = 9.81
                 .to_string()
                 .contains("cr")
         );
+    }
+
+    #[test]
+    fn fittings_table_is_optional_and_its_mass_is_checked() {
+        let d = Design::from_toml_str(GOOD, "x.toml").unwrap();
+        assert_eq!(d.fittings.mass_kg, 0.0, "no [fittings] table = massless");
+        let with = GOOD.replace("[test_load]", "[fittings]\nmass_kg = 12.5\n[test_load]");
+        let d = Design::from_toml_str(&with, "x.toml").unwrap();
+        assert_eq!(d.fittings.mass_kg, 12.5);
+        let neg = GOOD.replace("[test_load]", "[fittings]\nmass_kg = -1\n[test_load]");
+        let e = Design::from_toml_str(&neg, "x.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("x.toml") && e.contains("fittings.mass_kg"),
+            "{e}"
+        );
+        let typo = GOOD.replace("[test_load]", "[fittings]\nmass = 1\n[test_load]");
+        let e = Design::from_toml_str(&typo, "x.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("mass"), "{e}");
     }
 
     #[test]

@@ -28,6 +28,9 @@ pub struct DesignLoadArgs {
     /// Alternative lobe pattern of the design file.
     #[arg(long)]
     pub pattern: Option<String>,
+    /// Own mass of each end fitting, kg (default: the design's `[fittings] mass_kg`, else 0).
+    #[arg(long)]
+    pub fitting_mass: Option<f64>,
 }
 
 /// `v` if finite (and ≥ 0 when `nonneg`), else an input error naming the flag.
@@ -55,6 +58,9 @@ impl DesignLoadArgs {
             .resolution
             .parse()
             .map_err(|e: MeshError| error::input(format!("--resolution: {e}")))?;
+        if let Some(m) = self.fitting_mass {
+            d.fittings.mass_kg = finite("--fitting-mass", m, true)?;
+        }
         Ok((d, res))
     }
 
