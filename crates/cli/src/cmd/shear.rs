@@ -8,6 +8,7 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use cleft_core::CoreError;
+use cleft_core::materials::sf420::Superposition;
 use cleft_core::observer::{Observer, Observers};
 use cleft_core::procedure::shear::{
     ShearConfig, ShearMethod, read_sf420_tests, run_shear, wong_pellegrino,
@@ -36,6 +37,19 @@ pub enum MethodArg {
     QuasiStatic,
 }
 
+/// How the pseudoelastic increments of an SF420 test combine (PHYSICS.md §4.5).
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum SuperpositionArg {
+    /// Each increment wrinkled on its own strain increment, with `g2`, `a_σ` from its own
+    /// stress, the stresses summed: the reference work's "each increment in a separate
+    /// analysis" (the definition behind the REFERENCE.md forces of test b).
+    Separate,
+    /// One `g2`, `a_σ` per element from the current total stress and the wrinkling correction
+    /// on the superposed stress (PHYSICS.md §4.5 as written; converges to the Schapery integral
+    /// as the increments get finer).
+    Coupled,
+}
+
 /// Arguments of `cleft shear`.
 #[derive(Args, Debug)]
 pub struct ShearArgs {
@@ -48,6 +62,12 @@ pub struct ShearArgs {
     /// Pseudoelastic increments per loading ramp (SF420).
     #[arg(long, default_value_t = 2)]
     pub increments: usize,
+    /// How the pseudoelastic increments combine (SF420; no effect for one increment or the
+    /// isotropic film): `separate` (default) = each increment its own pseudoelastic analysis,
+    /// stresses summed, as the reference work; `coupled` = one stress nonlinearity from the
+    /// total stress, wrinkling on the superposed stress (PHYSICS.md §4.5).
+    #[arg(long, value_enum, default_value = "separate")]
+    pub superposition: SuperpositionArg,
     /// Solution method.
     #[arg(long, value_enum, default_value = "quasi-static")]
     pub method: MethodArg,
@@ -112,7 +132,11 @@ pub fn run(a: ShearArgs) -> anyhow::Result<()> {
                         .join(", ")
                 ))
             })?;
-            ShearConfig::sf420(t, a.increments, a.triangles, method)
+            let superposition = match a.superposition {
+                SuperpositionArg::Separate => Superposition::Separate,
+                SuperpositionArg::Coupled => Superposition::Coupled,
+            };
+            ShearConfig::sf420_with(t, a.increments, a.triangles, method, superposition)
         }
     };
     let mut progress = Progress::new(a.json);
@@ -173,7 +197,13 @@ pub fn run(a: ShearArgs) -> anyhow::Result<()> {
                 increments: a.increments,
             },
         };
-        let j = r.summary(case, method);
+        let mut j = r.summary(case, method);
+        if a.material == Material::Sf420 {
+            j["superposition"] = serde_json::json!(match a.superposition {
+                SuperpositionArg::Separate => "separate",
+                SuperpositionArg::Coupled => "coupled",
+            });
+        }
         println!("{}", serde_json::to_string_pretty(&j)?);
     } else {
         println!(
@@ -201,4 +231,29 @@ pub fn run(a: ShearArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Wrapper {
+        #[command(flatten)]
+        args: ShearArgs,
+    }
+
+    /// `--superposition` defaults to the reference's separate analyses and accepts `coupled`;
+    /// anything else is a usage error.
+    #[test]
+    fn superposition_flag_parses() {
+        let d = Wrapper::try_parse_from(["shear", "--material", "sf420"]).unwrap();
+        assert_eq!(d.args.superposition, SuperpositionArg::Separate);
+        let c =
+            Wrapper::try_parse_from(["shear", "--material", "sf420", "--superposition", "coupled"])
+                .unwrap();
+        assert_eq!(c.args.superposition, SuperpositionArg::Coupled);
+        assert!(Wrapper::try_parse_from(["shear", "--superposition", "both"]).is_err());
+    }
 }
