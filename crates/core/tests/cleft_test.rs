@@ -7,7 +7,7 @@
 //! no excess lobe material to fold (PHYSICS.md §2.2, REFERENCE.md: flat facets redeploy) —
 //! deploys (CF6 < 0.8).
 
-use cleft_core::cleft_test::{CleftTestConfig, cf6, cleft_test};
+use cleft_core::cleft_test::{CleftTestConfig, TopFitting, cf6, cleft_test};
 use cleft_core::geometry::{Design, Resolution};
 use cleft_core::observer::NoObserver;
 
@@ -71,4 +71,46 @@ fn clefting_test_of_the_48_lobe_flat_facet_balloon_runs_end_to_end_and_deploys()
         "lobes ingested {}",
         s.lobes_ingested
     );
+}
+
+/// Mean of the top-rim nodes: the fitting centre, up to the small tilt of the rigid rim (the
+/// rim's node mean lies a hair off the centre, so a rotation moves it by ~1e-7 R).
+fn top_rim_centre(t: &cleft_core::cleft_test::CleftTest, x: &[[f64; 3]]) -> [f64; 3] {
+    let rim = &t.balloon.mesh.top_rim;
+    let mut c = [0.0; 3];
+    for &n in rim {
+        for k in 0..3 {
+            c[k] += x[n as usize][k] / rim.len() as f64;
+        }
+    }
+    c
+}
+
+/// `TopFitting::FreeVertical`: the top fitting keeps its axis position but rises or sinks;
+/// `Held` (default) keeps it where the symmetric state left it.
+#[test]
+fn top_fitting_free_vertical_moves_only_along_the_axis_and_held_stays() {
+    let d = design();
+    let res = Resolution::new(8, 2).unwrap();
+    let r = d.curve.radius;
+    for top in [TopFitting::Held, TopFitting::FreeVertical] {
+        let mut cfg = CleftTestConfig::for_design(&d, res);
+        cfg.top_fitting = top;
+        cfg.contact = false;
+        let t = cleft_test(&d, &cfg, &mut NoObserver).unwrap();
+        assert_eq!(t.summary.top_fitting, top);
+        assert!(t.summary.converged);
+        let a = top_rim_centre(&t, &t.fields.x_sym);
+        let b = top_rim_centre(&t, &t.fields.x_cleft);
+        let horizontal = (b[0] - a[0]).hypot(b[1] - a[1]);
+        let vertical = (b[2] - a[2]).abs();
+        assert!(
+            horizontal < 1e-6 * r,
+            "{top:?}: moved {horizontal} m sideways"
+        );
+        match top {
+            TopFitting::Held => assert!(vertical < 1e-6 * r, "held, moved {vertical} m"),
+            TopFitting::FreeVertical => assert!(vertical > 1e-4 * r, "free, moved {vertical} m"),
+        }
+    }
 }

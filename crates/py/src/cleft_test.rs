@@ -9,7 +9,7 @@ use std::time::Instant;
 use cleft_core::CoreError;
 use cleft_core::cleft_test::figures::write_figures;
 use cleft_core::cleft_test::{
-    CleftFields, CleftMethod, CleftTestConfig, cleft_from_symmetric, symmetric_start,
+    CleftFields, CleftMethod, CleftTestConfig, TopFitting, cleft_from_symmetric, symmetric_start,
 };
 use cleft_core::geometry::{Design, Resolution};
 use cleft_core::observer::{Observer, Observers};
@@ -135,7 +135,7 @@ fn tendon_list<'py>(py: Python<'py>, forces: Vec<Vec<f64>>) -> PyResult<Bound<'p
 /// `_cleft.cleft_test(...)` → dict with `summary`, the arrays, `files`; see `cleft.cleft_test`
 /// for the arguments.
 #[pyfunction]
-#[pyo3(signature = (design, resolution, method, dp_bottom, gradient, gravity, start, pattern, raise_to, contact, out, progress))]
+#[pyo3(signature = (design, resolution, method, dp_bottom, gradient, gravity, start, pattern, raise_to, contact, top_fitting, out, progress))]
 fn cleft_test<'py>(
     py: Python<'py>,
     design: &Bound<'py, PyAny>,
@@ -148,6 +148,7 @@ fn cleft_test<'py>(
     pattern: Option<&str>,
     raise_to: Option<f64>,
     contact: bool,
+    top_fitting: &str,
     out: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -173,6 +174,18 @@ fn cleft_test<'py>(
     // the follow-up pressure has the range of the test load's Δp_D
     cfg.raise_dp_bottom = load_override(py, "raise_to", LoadField::DpBottom, raise_to)?;
     cfg.contact = contact;
+    cfg.top_fitting = match top_fitting {
+        "held" => TopFitting::Held,
+        "free-vertical" => TopFitting::FreeVertical,
+        _ => {
+            return Err(errors::input(
+                py,
+                Some("top_fitting"),
+                None,
+                format!("'{top_fitting}' is not a top-fitting hold; use 'held' or 'free-vertical'"),
+            ));
+        }
+    };
     let mut obs = PyProgress::new(progress);
     let run = py.detach(|| run_detached(&d, &cfg, out.as_deref(), &mut obs));
     if let Some(e) = obs.take_error() {

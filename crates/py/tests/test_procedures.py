@@ -243,6 +243,7 @@ def _test48_dict():
     [
         (lambda d: d["film"].__setitem__("thickness_m", -1e-5), {}, "film.thickness_m"),
         (lambda d: d.__setitem__("lobes", 2), {}, "lobes"),
+        (lambda d: d.__setitem__("fittings", {"mass_kg": -1.0}), {}, "fittings.mass_kg"),
         (lambda d: None, {"resolution": "13x2"}, "resolution"),
         (lambda d: None, {"symmetry": "quarter"}, "symmetry"),
         (lambda d: None, {"gradient": -1.0}, "gradient"),
@@ -331,6 +332,7 @@ def test_cleft_test_progress_and_files(test48_cleft):
         ({"start": "quarter"}, "start"),
         ({"raise_to": float("inf")}, "raise_to"),
         ({"resolution": "3x3"}, "resolution"),
+        ({"top_fitting": "loose"}, "top_fitting"),
     ],
 )
 def test_cleft_test_bad_input(kwargs, field):

@@ -11,7 +11,9 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use cleft_core::CoreError;
 use cleft_core::cleft_test::figures::write_figures;
-use cleft_core::cleft_test::{CleftMethod, CleftTestConfig, cleft_from_symmetric, symmetric_start};
+use cleft_core::cleft_test::{
+    CleftMethod, CleftTestConfig, TopFitting, cleft_from_symmetric, symmetric_start,
+};
 use cleft_core::geometry::Design;
 use cleft_core::observer::{Observer, Observers};
 use cleft_core::procedure::inflate::Symmetry;
@@ -49,6 +51,15 @@ pub enum StartArg {
     Hull,
 }
 
+/// How the top fitting is held during the test.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum TopFittingArg {
+    /// Translations fixed (default): the hull tilts about the line from F to the top fitting.
+    Held,
+    /// Free to move vertically (horizontal translations fixed), as in the symmetric inflation.
+    FreeVertical,
+}
+
 /// Arguments of `cleft cleft-test`.
 #[derive(Args, Debug)]
 pub struct CleftTestArgs {
@@ -64,6 +75,9 @@ pub struct CleftTestArgs {
     /// Self-contact of the film in the clefting steps (off: the hull may pass through itself).
     #[arg(long, value_enum, default_value = "on")]
     pub contact: OnOff,
+    /// How the top fitting is held while the cleft is seeded and released.
+    #[arg(long, value_enum, default_value = "held")]
+    pub top_fitting: TopFittingArg,
     /// Follow-up: after the test, raise Δp_D to this value (Pa) and relax again.
     #[arg(long)]
     pub raise_to: Option<f64>,
@@ -89,6 +103,10 @@ pub fn config(a: &CleftTestArgs) -> anyhow::Result<(Design, CleftTestConfig)> {
         MethodArg::Explicit => CleftMethod::Explicit,
     };
     cfg.contact = a.contact == OnOff::On;
+    cfg.top_fitting = match a.top_fitting {
+        TopFittingArg::Held => TopFitting::Held,
+        TopFittingArg::FreeVertical => TopFitting::FreeVertical,
+    };
     cfg.symmetry = match a.start {
         StartArg::Sector => Symmetry::HalfLobeSector,
         StartArg::Hull => Symmetry::FullHull,

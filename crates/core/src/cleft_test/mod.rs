@@ -10,5 +10,5 @@ pub use measures::{
 };
 pub use procedure::{
     CleftFields, CleftMethod, CleftTest, CleftTestConfig, CleftTestSummary, SymmetricStart,
-    cleft_from_symmetric, cleft_test, seed_patch, symmetric_start,
+    TopFitting, cleft_from_symmetric, cleft_test, seed_patch, symmetric_start,
 };

@@ -62,6 +62,21 @@ pub enum CleftMethod {
     Explicit,
 }
 
+/// How the top fitting is held while the cleft is seeded and released (PROCEDURES.md §3 does
+/// not say; PHYSICS.md §6: rotations free unless a procedure says otherwise).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TopFitting {
+    /// Translations fixed where the symmetric state left it (default): with `F` pinned the hull
+    /// can only tilt about the line from `F` to the top fitting, and the lift of the hull is
+    /// shared between the top fitting and `F`.
+    Held,
+    /// As in the symmetric inflation: horizontal translations fixed, free to move vertically.
+    /// The whole net vertical load of the hull (lift `b·V` minus weight, plus the pressure
+    /// switched off on Ω1) then goes into the pinned patch at `F`.
+    FreeVertical,
+}
+
 /// Settings of a clefting test. [`CleftTestConfig::for_design`] gives the defaults, which are the
 /// same for every design.
 #[derive(Clone, Debug)]
@@ -97,6 +112,8 @@ pub struct CleftTestConfig {
     /// Frictionless self-contact of the film in the clefting steps (default on; off is the
     /// "balloon passes through itself" experiment).
     pub contact: bool,
+    /// How the top fitting is held during the test; default [`TopFitting::Held`].
+    pub top_fitting: TopFitting,
     /// Contact gap as a fraction of the smallest reference triangle altitude of the hull. 0.2:
     /// the contact model needs the gap below about half the smallest altitude (else flat film
     /// touches itself across one element), with a margin for the in-plane distortion of wrinkled
@@ -122,6 +139,7 @@ impl CleftTestConfig {
             options: BalloonOptions::default(),
             raise_dp_bottom: None,
             contact: true,
+            top_fitting: TopFitting::Held,
             contact_gap_fraction: 0.2,
         }
     }
@@ -189,6 +207,8 @@ pub struct CleftTestSummary {
     pub intersections: usize,
     /// Self-contact was on.
     pub contact: bool,
+    /// How the top fitting was held.
+    pub top_fitting: TopFitting,
     /// Every step converged.
     pub converged: bool,
     /// Relaxation iterations (or time steps) of the test, symmetric inflation included.
@@ -631,8 +651,12 @@ pub fn cleft_from_symmetric(
         // in the symmetric inflation, the buoyant hull (net lift b·V − weight ≈ 420 N for
         // nasa-b1) floats up by metres on the pin, and the bottom fitting ends far from the
         // 0.26 m shift of the reference.
+        let z_top = match cfg.top_fitting {
+            TopFitting::Held => AxisMotion::Fixed,
+            TopFitting::FreeVertical => AxisMotion::Free,
+        };
         *sim.constraints.body_mut(b.top) = BodyConstraint {
-            translation: [AxisMotion::Fixed, AxisMotion::Fixed, AxisMotion::Fixed],
+            translation: [AxisMotion::Fixed, AxisMotion::Fixed, z_top],
             rotation: [AxisMotion::Free, AxisMotion::Free, AxisMotion::Free],
         };
         sim.constraints.fix_all(&patch, &sim.state);
@@ -729,6 +753,7 @@ pub fn cleft_from_symmetric(
         max_radius_m: sh.max_radius_m,
         intersections,
         contact: cfg.contact,
+        top_fitting: cfg.top_fitting,
         converged,
         iterations,
         wall_s: 0.0,

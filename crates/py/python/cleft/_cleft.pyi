@@ -55,6 +55,7 @@ def cleft_test(
     pattern: Optional[str],
     raise_to: Optional[float],
     contact: bool,
+    top_fitting: str,
     out: Optional[str],
     progress: _Progress,
 ) -> Dict[str, Any]:

@@ -316,6 +316,7 @@ def cleft_test(
     pattern: Optional[str] = None,
     raise_to: Optional[float] = None,
     contact: bool = True,
+    top_fitting: str = "held",
     out: Optional[Union[str, Path]] = None,
     progress: Optional[Progress] = None,
 ) -> CleftTestResult:
@@ -328,7 +329,10 @@ def cleft_test(
     symmetric state is solved, ``"sector"`` (replicated) or ``"hull"``. ``raise_to``: after the
     test, raise ``Δp_D`` to this value (Pa) and relax again. ``contact``: self-contact of the film
     in the clefting steps (on by default, like ``--contact on``; off lets the hull pass through
-    itself). ``out``: a folder that receives
+    itself). ``top_fitting``: how the top fitting is held during the test, ``"held"`` (default,
+    translations fixed) or ``"free-vertical"`` (as in the symmetric inflation), like
+    ``--top-fitting``. The end fittings' mass comes from the design's ``fittings.mass_kg``
+    (default 0). ``out``: a folder that receives
     ``cleft-test.mcap``, ``cleft-test_*.vtu`` + ``cleft-test.pvd``, the PNG figures and
     ``summary.json``. ``progress``: a callback, see the module docs.
 
@@ -348,6 +352,7 @@ def cleft_test(
         pattern,
         raise_to,
         contact,
+        top_fitting,
         None if out is None else str(out),
         progress,
     )
