@@ -41,16 +41,30 @@ impl Default for Stiffness {
 pub struct ContactOptions {
     /// Stiffness rule; default `MassScaled { factor: 0.05 }`.
     pub stiffness: Stiffness,
-    /// Verlet margin ("skin") as a fraction of the gap; default 0.5.
+    /// Verlet margin ("skin") as a fraction of the gap; default 0.5. With
+    /// [`adaptive_margin`](Self::adaptive_margin) this is the smallest margin.
     ///
     /// The candidate list holds every pair closer than `gap + 2·margin` when it is built; it
     /// stays complete until some node has moved more than `margin` from where it was then
     /// (two sides approach by at most `2·margin`), and only then is the broad phase run again.
     /// A larger margin means rarer rebuilds but more candidates per step; 0.5·gap suits
-    /// relaxations, whose per-step motion is a small fraction of the gap.
+    /// motions whose per-step displacement is a small fraction of the gap. The margin only
+    /// sets the cost: the pairs within the gap, hence the forces, do not depend on it.
     pub margin_factor: f64,
+    /// Let the margin grow (×2 per list build, up to a quarter of the median triangle
+    /// altitude) while list builds come more often than every 64 evaluations and the list
+    /// is sparse, and shrink (÷2, down to `margin_factor·gap`) when the list is crowded;
+    /// default true. Why: the gap is set by the *smallest* triangles (a fraction of their
+    /// altitude), so on a mesh with a few tiny triangles (the fittings of a balloon) a
+    /// margin tied to the gap is far below the per-step motion of a relaxation, and the
+    /// broad phase runs nearly every step (measured: every ~10 evaluations of the nasa-b1
+    /// clefting test, 8× its time without contact). The rule (see `SelfContact::compute`)
+    /// counts evaluations and candidates only, so it is deterministic, and it changes only
+    /// the cost, never which pairs are within the gap.
+    pub adaptive_margin: bool,
     /// Inner margin of the narrow phase, as a fraction of the gap; default 0.2 (≤
-    /// `margin_factor`).
+    /// `margin_factor`). When the adaptive margin has grown, the inner margin grows in
+    /// proportion (it stays `inner_margin_factor/margin_factor` of the margin).
     ///
     /// The narrow phase walks only the vertex–triangle candidates closer than
     /// `gap + 2·inner margin`, a sub-list refreshed from the Verlet list (exact distances, no
@@ -79,6 +93,7 @@ impl Default for ContactOptions {
         ContactOptions {
             stiffness: Stiffness::default(),
             margin_factor: 0.5,
+            adaptive_margin: true,
             inner_margin_factor: 0.2,
             bvh_rebuild_ratio: 1.5,
             bvh_rebuild_every: 64,

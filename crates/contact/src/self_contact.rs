@@ -4,10 +4,14 @@
 //! 1. *Skin check* (O(n)): the largest displacement of any node since the candidate list was
 //!    built. While it is ≤ `margin`, the list is still complete (Verlet list) and the broad
 //!    phase is skipped — the common case of a relaxation. With edge–edge pairs on, the edges'
-//!    bend weights are refreshed too (triangle normals, then one dot product per edge), and an
-//!    edge that has become bent since the list was built forces a new list.
-//! 2. *Broad phase* (only when the skin is exceeded, after a topology/mask change, or for a
-//!    newly bent edge): triangle boxes fattened by `r = gap + 2·margin` are written into a
+//!    bend weights are refreshed too (triangle normals, then one dot product per edge); an
+//!    edge that has become bent since the list was built joins the edge–edge list (queried
+//!    and inserted into the edge tree at the positions of the last build, no new broad phase).
+//!    The margin adapts to the motion (`ContactOptions::adaptive_margin`: doubled while
+//!    builds come more often than every 64 evaluations and the list is sparse, up to a quarter
+//!    of the median triangle altitude; halved when the list is crowded).
+//! 2. *Broad phase* (only when the skin is exceeded or after a topology/mask change):
+//!    triangle boxes fattened by `r = gap + 2·margin` are written into a
 //!    parry BVH (`insert_or_update_batch_partially_parallel` + `refit_parallel`, or a rebuild
 //!    when its SAH cost has degraded) and each contact vertex is queried as a point against
 //!    it. Edge–edge candidates are searched only among *eligible* edges — free edges and
@@ -89,6 +93,32 @@ const CHUNK: usize = 1024;
 /// loops than without contact). The chunks are the same either way, so are the bits.
 const SEQUENTIAL_BELOW: usize = 4 * CHUNK;
 
+/// Adaptive margin ([`ContactOptions::adaptive_margin`]): a list build forced by the skin
+/// check fewer than this many evaluations after the previous build doubles the margin.
+///
+/// Why 64: a list build (BVH refit, one query per contact vertex and per eligible edge) costs
+/// some tens of evaluations without one (skin check, bends, narrow phase over the inner
+/// list); at one build per 64 evaluations or fewer the broad phase is at most about half of
+/// the contact cost.
+const MARGIN_GROW_BELOW: u64 = 64;
+/// The margin grows only while the last list held fewer candidates than this per contact
+/// vertex: doubling the margin at most about quadruples the candidates (those within
+/// `gap + 2·margin` of a vertex on a surface), which then stay below
+/// [`MARGIN_SHRINK_ABOVE`], so the two rules do not chase each other.
+const MARGIN_GROW_MAX_DENSITY: f64 = 2.0;
+/// The margin is halved (not below `margin_factor·gap`) when the last list held more than
+/// this many candidates per contact vertex: a crowded list costs more per step in the
+/// narrow phase and the inner refreshes than the rarer builds save. A folded sheet with every
+/// node of one layer in contact holds ≈ 3 per contact vertex at the smallest margin.
+const MARGIN_SHRINK_ABOVE: f64 = 8.0;
+/// Largest adaptive margin, as a fraction of the median triangle altitude at the first list
+/// build: with `gap + 2·margin` below about half the typical altitude, a vertex of a film
+/// not in contact finds few triangles other than its own within the list radius (the
+/// nearest faces not containing it are about one altitude away), so a film at rest keeps a
+/// nearly empty list however large the margin has grown. The median, not the minimum: the
+/// smallest triangles (which set the gap) are few.
+const MARGIN_CAP_ALTITUDE: f64 = 0.25;
+
 /// `for_each` over the sequential or the parallel form of the same iterator (same items).
 macro_rules! for_each_split {
     ($small:expr, $seq:expr, $par:expr, $body:expr) => {{
@@ -124,9 +154,11 @@ pub struct ContactStats {
     pub bvh_rebuilt: bool,
     /// The narrow phase's inner list was refreshed this step.
     pub inner_list_rebuilt: bool,
-    /// Only the edge–edge list was rebuilt this step (an edge became bent since the last
+    /// Only the edge–edge list was extended this step (an edge became bent since the last
     /// list build).
     pub edge_list_rebuilt: bool,
+    /// Verlet margin of the list in use (m), see [`ContactOptions::adaptive_margin`].
+    pub margin: f64,
     /// Time in the skin check and broad phase.
     pub broad_phase: Duration,
     /// Time in the narrow phase and accumulation.
@@ -323,6 +355,19 @@ pub struct SelfContact {
 
     list_builds: u64,
     bvh_rebuilds: u64,
+    /// Verlet margin of the current list (m); `margin_factor·gap` unless the adaptive rule
+    /// has changed it.
+    margin: f64,
+    /// Largest adaptive margin (m), from the mesh at the first list build (NaN before).
+    margin_cap: f64,
+    /// Evaluations so far, and at the last list build.
+    evals: u64,
+    evals_at_build: u64,
+    /// Candidates (both kinds) right after the last list build.
+    build_candidates: usize,
+    /// Scratch: edges that became bent since the last list build; BVH query hits.
+    new_edges: Vec<u32>,
+    hits: Vec<u32>,
 }
 
 impl std::fmt::Debug for SelfContact {
@@ -425,6 +470,13 @@ impl SelfContact {
             eligible_edges: Vec::new(),
             list_builds: 0,
             bvh_rebuilds: 0,
+            margin: options.margin_factor * gap,
+            margin_cap: f64::NAN,
+            evals: 0,
+            evals_at_build: 0,
+            build_candidates: 0,
+            new_edges: Vec::new(),
+            hits: Vec::new(),
         };
         if let Stiffness::Constant(k) = options.stiffness {
             s.node_k.fill(k);
@@ -437,9 +489,16 @@ impl SelfContact {
         self.gap
     }
 
-    /// The Verlet margin `margin_factor · gap` (m).
+    /// The Verlet margin of the current candidate list (m): `margin_factor · gap`, or what
+    /// the adaptive rule has made of it ([`ContactOptions::adaptive_margin`]).
     pub fn margin(&self) -> f64 {
-        self.opts.margin_factor * self.gap
+        self.margin
+    }
+
+    /// The inner margin of the narrow phase (m): the same fraction
+    /// `inner_margin_factor/margin_factor` of the current margin.
+    fn inner_margin(&self) -> f64 {
+        self.margin * (self.opts.inner_margin_factor / self.opts.margin_factor)
     }
 
     /// The options in force.
@@ -463,6 +522,7 @@ impl SelfContact {
             }
         }
         self.opts = options;
+        self.margin = options.margin_factor * self.gap;
         self.list_valid = false;
         Ok(())
     }
@@ -596,10 +656,11 @@ impl SelfContact {
         }
         let mut stats = ContactStats::default();
         let t0 = Instant::now();
+        self.evals += 1;
 
         // 1. Skin check: largest squared displacement since the list was built (an infinite
         //    value flags a non-finite position, looked up only then).
-        let margin = self.margin();
+        let margin = self.margin;
         let small = n < SEQUENTIAL_BELOW;
         let skin = |((xs, x0s), x1s): ((&[P], &[P]), &[P])| {
             let (mut m, mut mi) = (0.0f64, 0.0f64);
@@ -642,14 +703,19 @@ impl SelfContact {
             ee_stale = self.update_bends(positions);
         }
         if !self.list_valid || worst > margin * margin {
+            if self.list_valid {
+                // Forced by the skin check: the margin may adapt (mask changes and
+                // invalidations say nothing about the motion).
+                self.adapt_margin();
+            }
             stats.bvh_rebuilt = self.build_list(positions);
             stats.list_rebuilt = true;
         } else if ee_stale {
-            let r = self.gap + 2.0 * (margin + worst.sqrt());
-            self.build_edge_list(positions, r);
+            self.extend_edge_list();
             stats.edge_list_rebuilt = true;
         }
-        let inner = self.opts.inner_margin_factor * self.gap;
+        stats.margin = self.margin;
+        let inner = self.inner_margin();
         if stats.list_rebuilt || !self.inner_valid || worst_inner > inner * inner {
             self.refresh_inner(positions);
             stats.inner_list_rebuilt = true;
@@ -662,6 +728,129 @@ impl SelfContact {
         self.narrow(positions, forces_out, &mut stats);
         stats.narrow_phase = t1.elapsed();
         Ok(stats)
+    }
+
+    /// The adaptive margin rule ([`ContactOptions::adaptive_margin`]), before a list build
+    /// forced by the skin check: halve the margin if the last list was crowded (more than
+    /// [`MARGIN_SHRINK_ABOVE`] candidates per contact vertex), else double it (up to
+    /// [`MARGIN_CAP_ALTITUDE`] × the median altitude) if the last list lasted fewer than
+    /// [`MARGIN_GROW_BELOW`] evaluations and was sparse (fewer than
+    /// [`MARGIN_GROW_MAX_DENSITY`] per contact vertex). Never below `margin_factor·gap`.
+    /// Depends on counts only: the same margins for any number of threads.
+    fn adapt_margin(&mut self) {
+        if !self.opts.adaptive_margin {
+            return;
+        }
+        let floor = self.opts.margin_factor * self.gap;
+        let cap = if self.margin_cap.is_finite() {
+            self.margin_cap.max(floor)
+        } else {
+            floor
+        };
+        let interval = self.evals - self.evals_at_build;
+        let density = self.build_candidates as f64 / self.masks.vertices.len().max(1) as f64;
+        if density > MARGIN_SHRINK_ABOVE {
+            self.margin = (0.5 * self.margin).max(floor);
+        } else if interval < MARGIN_GROW_BELOW && density < MARGIN_GROW_MAX_DENSITY {
+            self.margin = (2.0 * self.margin).min(cap);
+        }
+    }
+
+    /// `MARGIN_CAP_ALTITUDE` × the median altitude `2·area/longest edge` of the active
+    /// triangles at `positions` (m).
+    fn margin_cap_of(&self, positions: &[P]) -> f64 {
+        let x = |i: u32| Vector::from_array(positions[i as usize]);
+        let mut h: Vec<f64> = self
+            .triangles
+            .iter()
+            .zip(&self.tri_active)
+            .filter(|(_, on)| **on)
+            .map(|(t, _)| {
+                let [a, b, c] = t.map(x);
+                let twice_area = (b - a).cross(c - a).length();
+                let longest = (b - a)
+                    .length_squared()
+                    .max((c - b).length_squared())
+                    .max((a - c).length_squared())
+                    .sqrt();
+                if longest > 0.0 {
+                    twice_area / longest
+                } else {
+                    0.0
+                }
+            })
+            .filter(|h| h.is_finite())
+            .collect();
+        if h.is_empty() {
+            return 0.0;
+        }
+        let mid = h.len() / 2;
+        let (_, median, _) = h.select_nth_unstable_by(mid, f64::total_cmp);
+        MARGIN_CAP_ALTITUDE * *median
+    }
+
+    /// Edges that became bent since the last list build join the edge–edge list without a
+    /// new broad phase: each is queried, at the positions of that build, against the edge
+    /// tree (boxes fattened by `r = gap + 2·margin` there) and then inserted into it, so the
+    /// pairs among the newcomers are found too. The list stays complete for the same reason
+    /// as at a build: a pair within the gap while every node is within `margin` of its
+    /// position at the build was closer than `r` at the build. (Before: the whole edge list
+    /// was rebuilt, which on the nasa-b1 clefting test, whose every edge is bent, cost as
+    /// much as the list builds themselves.)
+    fn extend_edge_list(&mut self) {
+        let ne = self.edges.len();
+        let (on, elig, bend) = (&self.masks.edge_on, &self.edge_eligible, &self.edge_bend);
+        self.new_edges.clear();
+        self.new_edges.extend(
+            (0..ne as u32)
+                .filter(|&e| on[e as usize] && !elig[e as usize] && bend[e as usize] > 0.0),
+        );
+        let r = self.gap + 2.0 * self.margin;
+        if !self.edge_tree.built || 4 * self.new_edges.len() > self.eligible_edges.len() {
+            // Few edges in the tree (or none): build it afresh over all eligible edges.
+            let xr = std::mem::take(&mut self.x_ref);
+            self.build_edge_list(&xr, r);
+            self.x_ref = xr;
+            return;
+        }
+        let fat = Vector::splat(r);
+        let xr = &self.x_ref;
+        let x = |i: u32| Vector::from_array(xr[i as usize]);
+        let edges = &self.edges;
+        let bvh = &mut self.edge_tree.bvh;
+        for &a in &self.new_edges {
+            let e = edges[a as usize];
+            let (p0, p1) = (x(e[0]), x(e[1]));
+            self.hits.clear();
+            self.hits
+                .extend(bvh.intersect_aabb(&Aabb::new(p0.min(p1), p0.max(p1))));
+            for &leaf in &self.hits {
+                let b = self.eligible_edges[leaf as usize];
+                let f = edges[b as usize];
+                if f[0] == e[0] || f[0] == e[1] || f[1] == e[0] || f[1] == e[1] {
+                    continue;
+                }
+                let (q0, q1) = (x(f[0]), x(f[1]));
+                if segment_segment_lower_bound(p0, p1, q0, q1) >= r {
+                    continue;
+                }
+                let ss = segment_segment(p0, p1, q0, q1);
+                if (ss.p - ss.q).length_squared() < r * r {
+                    self.ee.push(EeCand {
+                        a: a.min(b),
+                        b: a.max(b),
+                    });
+                }
+            }
+            let bx = exact_box(&[xr[e[0] as usize], xr[e[1] as usize]]);
+            bvh.insert(
+                Aabb::new(bx.mins - fat, bx.maxs + fat),
+                self.eligible_edges.len() as u32,
+            );
+            self.eligible_edges.push(a);
+            self.edge_eligible[a as usize] = true;
+        }
+        self.ee.sort_unstable();
     }
 
     /// Unit normals of all triangles, then the rise `ρ` (m; ∞ on a free edge) and the bend
@@ -732,7 +921,11 @@ impl SelfContact {
         self.list_builds += 1;
         self.x_ref.copy_from_slice(positions);
         self.list_valid = true;
-        let r = self.gap + 2.0 * self.margin();
+        self.evals_at_build = self.evals;
+        if self.margin_cap.is_nan() {
+            self.margin_cap = self.margin_cap_of(positions);
+        }
+        let r = self.gap + 2.0 * self.margin;
         let fat = Vector::splat(r);
 
         // Leaf boxes.
@@ -825,14 +1018,15 @@ impl SelfContact {
         }
 
         self.build_edge_list(positions, r);
+        self.build_candidates = self.candidate_count();
         rebuilt
     }
 
     /// Edge–edge broad phase at `positions` with search radius `r`: the eligible edges (on,
     /// and a rise past `RISE_ELIGIBLE·gap` or free), a BVH built afresh over them, and the
-    /// pairs closer than `r`. Run with every list build (`r = gap + 2·margin`) and alone when
-    /// an edge became bent after the last list build, with `r` enlarged by twice the largest
-    /// displacement since then (so the list stays complete until the common skin check).
+    /// pairs closer than `r`. Run with every list build (`r = gap + 2·margin`), and by
+    /// [`extend_edge_list`](Self::extend_edge_list) at the positions of the last build when
+    /// many edges became bent since then.
     fn build_edge_list(&mut self, positions: &[P], r: f64) {
         let fat = Vector::splat(r);
         let small = self.n_nodes < SEQUENTIAL_BELOW;
@@ -932,7 +1126,7 @@ impl SelfContact {
         if self.vt_inner.len() < nvt {
             self.vt_inner.resize_with(nvt, Vec::new);
         }
-        let r = self.gap + 2.0 * self.opts.inner_margin_factor * self.gap;
+        let r = self.gap + 2.0 * self.inner_margin();
         let tris = &self.triangles;
         let x = |i: u32| Vector::from_array(positions[i as usize]);
         let small = self.n_nodes < SEQUENTIAL_BELOW;

@@ -208,13 +208,14 @@ proptest! {
         let (mut pos, tris) = random_mesh(seed, gap);
         let opts = ContactOptions { stiffness: Stiffness::Constant(1e3), ..ContactOptions::default() };
         let mut c = SelfContact::new(pos.len(), &tris, gap, opts).unwrap();
-        let r = gap + 2.0 * c.margin();
         let mut f = vec![[0.0; 3]; pos.len()];
         let mut rng = Rng(seed ^ 0xABCD);
         for step in 0..moves {
             let s = c.compute(&pos, &mut f).unwrap();
             if s.list_rebuilt {
-                // Right after a broad phase the list is exactly the pairs within r.
+                // Right after a broad phase the list is exactly the pairs within r (with the
+                // margin of this list: it adapts to the motion).
+                let r = gap + 2.0 * c.margin();
                 let (bvt, bee) = brute(&pos, &tris, r);
                 // Edge–edge candidates only between edges bent past 2.5° (or free).
                 let bee: Vec<_> = bee

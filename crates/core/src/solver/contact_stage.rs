@@ -51,8 +51,16 @@ pub struct ContactReport {
     pub energy: f64,
     /// Candidate-list builds (broad phase runs) in the step.
     pub list_builds: u64,
+    /// Edge–edge list builds alone (an edge became bent between two list builds).
+    pub edge_list_builds: u64,
+    /// Refreshes of the narrow phase's inner list.
+    pub inner_refreshes: u64,
+    /// Largest number of candidate pairs (Verlet list, both kinds) at any evaluation.
+    pub max_candidates: usize,
     /// Wall time spent in contact (broad + narrow phase), s.
     pub time_s: f64,
+    /// Of which in the skin check and broad phase, s.
+    pub broad_s: f64,
 }
 
 /// The contact stage of a [`Simulation`] (see the module docs).
@@ -65,6 +73,7 @@ pub struct ContactStage {
     on: bool,
     report: ContactReport,
     time: Duration,
+    broad: Duration,
     last: ContactStats,
 }
 
@@ -103,6 +112,7 @@ impl ContactStage {
             on: false,
             report: ContactReport::default(),
             time: Duration::ZERO,
+            broad: Duration::ZERO,
             last: ContactStats::default(),
         })
     }
@@ -135,6 +145,7 @@ impl ContactStage {
             ..ContactReport::default()
         };
         self.time = Duration::ZERO;
+        self.broad = Duration::ZERO;
         self.last = ContactStats::default();
         self.forces.iter_mut().for_each(|f| *f = [0.0; 3]);
         self.set_masses(masses, dt)
@@ -182,8 +193,13 @@ impl ContactStage {
         r.max_penetration = r.max_penetration.max(s.max_penetration);
         r.energy = s.energy;
         r.list_builds += s.list_rebuilt as u64;
+        r.edge_list_builds += s.edge_list_rebuilt as u64;
+        r.inner_refreshes += s.inner_list_rebuilt as u64;
+        r.max_candidates = r.max_candidates.max(s.candidates);
         self.time += s.broad_phase + s.narrow_phase;
+        self.broad += s.broad_phase;
         r.time_s = self.time.as_secs_f64();
+        r.broad_s = self.broad.as_secs_f64();
         self.last = s;
     }
 
