@@ -342,6 +342,33 @@ fn overclosed_volume_has_the_same_bits_on_one_and_two_threads() {
     assert_eq!(one, two);
 }
 
+/// The clefting-test summary carries the counted-once figures of its final state: the 48-lobe
+/// flat-facet balloon (coarse, contact off) deploys without the film crossing itself, so nothing
+/// is overclosed or inverted and the counted-once volume is `V_cleft` to the bit; the keys are in
+/// the serialised summary (the CLI's `--json`).
+#[test]
+fn overclosed_figures_of_the_clefting_test_summary() {
+    use cleft_core::cleft_test::{CleftTestConfig, cleft_test};
+    let d = test48();
+    let mut cfg = CleftTestConfig::for_design(&d, Resolution::new(8, 2).unwrap());
+    cfg.contact = false;
+    let t = cleft_test(&d, &cfg, &mut cleft_core::NoObserver).unwrap();
+    let s = &t.summary;
+    assert!(s.converged);
+    assert_eq!(
+        s.intersections, 0,
+        "the flat facet does not fold through itself"
+    );
+    assert_eq!(s.overclosed_m3, 0.0);
+    assert_eq!(s.inverted_m3, 0.0);
+    assert_eq!(s.v_cleft_once_m3, s.v_cleft_m3);
+    let j = serde_json::to_value(s).unwrap();
+    for key in ["V_cleft_once_m3", "overclosed_m3", "inverted_m3"] {
+        assert!(j[key].is_number(), "{key}: {}", j[key]);
+    }
+    assert_eq!(j["V_cleft_once_m3"], j["V_cleft_m3"]);
+}
+
 /// Cost at full size (not a CI test; run with
 /// `cargo test --release -p cleft-core --test overclosed_volume -- --ignored --nocapture`):
 /// the nasa-b1 thesis hull (54 400 film triangles), wall time printed, nothing timed asserted.

@@ -46,7 +46,7 @@ use crate::error::{CoreError, Result};
 use crate::external::Gravity;
 use crate::geometry::{Design, Resolution};
 use crate::loads::HydrostaticPressure;
-use crate::measure::{shape, strain_energy, stress_fields, tendon_forces};
+use crate::measure::{counted_once_volume, shape, strain_energy, stress_fields, tendon_forces};
 use crate::observer::Observer;
 use crate::procedure::inflate::{InflateConfig, Symmetry, inflate};
 use crate::procedure::step::{ExplicitSettings, RelaxSettings, Step};
@@ -163,6 +163,19 @@ pub struct CleftTestSummary {
     /// Volume at the end of the test, m³.
     #[serde(rename = "V_cleft_m3")]
     pub v_cleft_m3: f64,
+    /// Volume at the end of the test with an overlapping region counted once,
+    /// `V_cleft − overclosed + inverted` (m³, [`crate::measure::overclosed`]): with contact off,
+    /// where the film can pass through itself, this is the volume PHYSICS.md §9 names; `V_cleft`
+    /// and `CF6` stay the divergence-theorem figures. Equal to `V_cleft` to the bit when the
+    /// film does not pass through itself.
+    #[serde(rename = "V_cleft_once_m3")]
+    pub v_cleft_once_m3: f64,
+    /// Overclosed volume at the end of the test: what the divergence theorem counts more than
+    /// once in overlapping regions, `∫ (w − 1)[w ≥ 2] dV` (m³).
+    pub overclosed_m3: f64,
+    /// Inverted volume at the end of the test: outside space wrapped by film turned inside out,
+    /// which the divergence theorem counts negatively, `∫ (−w)[w ≤ −1] dV` (m³).
+    pub inverted_m3: f64,
     /// `(V_cleft/V_sym − 1)·100`.
     #[serde(rename = "CF6")]
     pub cf6: f64,
@@ -707,6 +720,8 @@ pub fn cleft_from_symmetric(
     let frame_cleft = frame_of(b, &sim)?;
     let sh = shape(b, &sim.state);
     let v_cleft = sh.volume_m3;
+    // The test runs on the full hull, so this is always `Some`; NaN would flag otherwise.
+    let once = counted_once_volume(b, &sim.state);
     let u_cleft = strain_energy(b, &sim).total_j;
     let pot_cleft = sim.load_potential();
     let displacement = cylindrical_displacements(&x_sym, &frame_sym, &sim.state.x, &frame_cleft);
@@ -734,6 +749,9 @@ pub fn cleft_from_symmetric(
         method: cfg.method,
         v_sym_m3: v_sym,
         v_cleft_m3: v_cleft,
+        v_cleft_once_m3: once.map_or(f64::NAN, |c| c.once_m3),
+        overclosed_m3: once.map_or(f64::NAN, |c| c.overclosed_m3),
+        inverted_m3: once.map_or(f64::NAN, |c| c.inverted_m3),
         cf6: c6,
         clefted: c6 > CF6_CLEFTED,
         lobes_ingested: lobes,

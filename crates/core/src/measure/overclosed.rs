@@ -41,7 +41,10 @@
 //! vertical sides — relative error `O(h/L)` for a region of lateral size `L` (with the offset
 //! grid the cut cells' errors partly cancel, and the typical error is smaller). The diagnostic
 //! [`CountedOnce::sampled_m3`] `= h² Σ ∫ w dz` is the same sum for the whole hull; its difference
-//! from `V_div` shows the grid error at the scale of the whole hull.
+//! from `V_div` shows the grid error at the scale of the whole hull. Measured on the end state of
+//! a nasa-b1 thesis clefting test with contact off (512 intersecting film-triangle pairs, a cleft
+//! of 12 lobes): `O` = 32.0294, 32.0287 and 32.0291 m³ at `h`, `h/2` and `h/4` (spread 2·10⁻⁵ of
+//! `O`, 10⁻⁷ of the volume), `N = 0`, so `V_once` = 6805.63 m³ against `V_div` = 6837.66 m³.
 //!
 //! **Default spacing** [`DEFAULT_COLUMNS_ACROSS`]: `h = D/1000` with `D` the larger x–y extent of
 //! the hull, about `R/500` for a balloon of radius `R` — the same rule for every design and every
