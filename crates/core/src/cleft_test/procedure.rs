@@ -352,6 +352,7 @@ fn run(
         volume_m3: shape(b, &sim.state).volume_m3,
         strain_energy_j: strain_energy(b, sim).total_j,
         wall_s: t0.elapsed().as_secs_f64(),
+        contact: report.contact,
     })
 }
 
@@ -374,12 +375,7 @@ pub fn symmetric_start(
         .iter()
         .map(|s| CleftStepSummary {
             name: format!("symmetric: {}", s.name),
-            converged: s.converged,
-            iterations: s.iterations,
-            residual: s.residual,
-            volume_m3: s.volume_m3,
-            strain_energy_j: s.strain_energy_j,
-            wall_s: s.wall_s,
+            ..s.clone()
         })
         .collect();
     let mut iterations = inflation.summary.iterations;

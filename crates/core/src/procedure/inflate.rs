@@ -94,6 +94,10 @@ pub struct InflateStep {
     pub strain_energy_j: f64,
     /// Wall time, s.
     pub wall_s: f64,
+    /// Self-contact statistics of the step (list builds, candidates, time in the contact
+    /// stage), when the simulation has a contact stage.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact: Option<crate::solver::contact_stage::ContactReport>,
 }
 
 /// The result of an inflation (whole-hull figures also for a sector).
@@ -288,6 +292,7 @@ pub fn inflate(
             volume_m3: shape(&balloon, &sim.state).volume_m3,
             strain_energy_j: strain_energy(&balloon, &sim).total_j,
             wall_s: report.wall_s,
+            contact: report.contact,
         });
         if !(ok && report.converged) {
             converged = false;
