@@ -51,16 +51,18 @@ pub struct ContactOptions {
     /// motions whose per-step displacement is a small fraction of the gap. The margin only
     /// sets the cost: the pairs within the gap, hence the forces, do not depend on it.
     pub margin_factor: f64,
-    /// Let the margin grow (×2 per list build, up to a quarter of the median triangle
-    /// altitude) while list builds come more often than every 64 evaluations and the list
-    /// is sparse, and shrink (÷2, down to `margin_factor·gap`) when the list is crowded;
-    /// default true. Why: the gap is set by the *smallest* triangles (a fraction of their
-    /// altitude), so on a mesh with a few tiny triangles (the fittings of a balloon) a
-    /// margin tied to the gap is far below the per-step motion of a relaxation, and the
-    /// broad phase runs nearly every step (measured: every ~10 evaluations of the nasa-b1
-    /// clefting test, 8× its time without contact). The rule (see `SelfContact::compute`)
-    /// counts evaluations and candidates only, so it is deterministic, and it changes only
-    /// the cost, never which pairs are within the gap.
+    /// Let the margin adapt to the cost (default true): doubled at a list build when the
+    /// amortised work of the builds exceeds the work of a step and the list is sparse, halved
+    /// when the list is crowded or the inner list outweighs the rebuilds it saves (the rule
+    /// and its constants: `SelfContact::compute`, `MARGIN_*` in `self_contact.rs`); never
+    /// below `margin_factor·gap` nor above a quarter of the median triangle altitude. Why:
+    /// the gap is set by the *smallest* triangles (a fraction of their altitude), so on a
+    /// mesh with a few tiny triangles (the fittings of a balloon) a margin tied to the gap is
+    /// far below the per-step motion of a relaxation, and the broad phase runs nearly every
+    /// step (measured: every ~10 evaluations of the nasa-b1 clefting test, 8× its time
+    /// without contact). The rule counts work (triangles, vertices, BVH hits, list entries),
+    /// never time, so it is deterministic, and it changes only the cost, never which pairs
+    /// are within the gap.
     pub adaptive_margin: bool,
     /// Inner margin of the narrow phase, as a fraction of the gap; default 0.2 (≤
     /// `margin_factor`). When the adaptive margin has grown, the inner margin grows in

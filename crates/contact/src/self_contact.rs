@@ -93,24 +93,20 @@ const CHUNK: usize = 1024;
 /// loops than without contact). The chunks are the same either way, so are the bits.
 const SEQUENTIAL_BELOW: usize = 4 * CHUNK;
 
-/// Adaptive margin ([`ContactOptions::adaptive_margin`]): a list build forced by the skin
-/// check fewer than this many evaluations after the previous build doubles the margin.
-///
-/// Why 64: a list build (BVH refit, one query per contact vertex and per eligible edge) costs
-/// some tens of evaluations without one (skin check, bends, narrow phase over the inner
-/// list); at one build per 64 evaluations or fewer the broad phase is at most about half of
-/// the contact cost.
-const MARGIN_GROW_BELOW: u64 = 64;
-/// The margin grows only while the last list held fewer candidates than this per contact
-/// vertex: doubling the margin at most about quadruples the candidates (those within
-/// `gap + 2·margin` of a vertex on a surface), which then stay below
-/// [`MARGIN_SHRINK_ABOVE`], so the two rules do not chase each other.
-const MARGIN_GROW_MAX_DENSITY: f64 = 2.0;
-/// The margin is halved (not below `margin_factor·gap`) when the last list held more than
-/// this many candidates per contact vertex: a crowded list costs more per step in the
-/// narrow phase and the inner refreshes than the rarer builds save. A folded sheet with every
-/// node of one layer in contact holds ≈ 3 per contact vertex at the smallest margin.
-const MARGIN_SHRINK_ABOVE: f64 = 8.0;
+/// Adaptive margin ([`ContactOptions::adaptive_margin`]): the margin is halved when its
+/// list's amortised build work is below this fraction of the work of a step and the inner
+/// lists outweigh the per-node work (the list, not the rebuilds, is what costs), or when the
+/// list is crowded ([`MARGIN_SHRINK_ABOVE`]). Work is counted, not timed (deterministic): a
+/// build costs one unit per triangle, contact vertex, eligible edge and BVH leaf hit (an
+/// exact pair test), a step one per node (skin check) and per inner-list entry (narrow
+/// phase). The margin doubles when the amortised build work exceeds the step work; 1/8
+/// leaves room for doubling, which roughly halves the builds but can quadruple the inner
+/// list, so the two rules do not chase each other.
+const MARGIN_SHRINK_BELOW: f64 = 0.125;
+/// The margin is also halved (not below `margin_factor·gap`) when the last list held more
+/// than this many candidates per contact vertex. A folded sheet with every node of one
+/// layer in contact holds ≈ 3 per contact vertex at the smallest margin.
+const MARGIN_SHRINK_ABOVE: f64 = 16.0;
 /// Largest adaptive margin, as a fraction of the median triangle altitude at the first list
 /// build: with `gap + 2·margin` below about half the typical altitude, a vertex of a film
 /// not in contact finds few triangles other than its own within the list radius (the
@@ -118,6 +114,11 @@ const MARGIN_SHRINK_ABOVE: f64 = 8.0;
 /// nearly empty list however large the margin has grown. The median, not the minimum: the
 /// smallest triangles (which set the gap) are few.
 const MARGIN_CAP_ALTITUDE: f64 = 0.25;
+
+/// The skin check (two squared distances per node) runs on the calling thread below this
+/// many nodes: ≈ 3 ns a node, 50 µs at this size, less than a parallel loop's hand-over on a
+/// loaded machine (measured ≈ 0.1 ms per step on the nasa-b1 clefting test, 4 800 nodes).
+const SKIN_SEQUENTIAL_BELOW: usize = 16 * CHUNK;
 
 /// `for_each` over the sequential or the parallel form of the same iterator (same items).
 macro_rules! for_each_split {
@@ -143,6 +144,9 @@ pub struct ContactStats {
     pub edge_edge_pairs: usize,
     /// Candidate pairs in the current Verlet list (vertex–triangle + edge–edge).
     pub candidates: usize,
+    /// Of which in the narrow phase's inner lists (closer than `gap + 2·inner margin` at the
+    /// last inner refresh).
+    pub inner_candidates: usize,
     /// Deepest penetration of the gap, `max (gap − d)` over active pairs, m (0 when none).
     /// Larger than `gap` means a vertex is through a face.
     pub max_penetration: f64,
@@ -188,9 +192,12 @@ struct EeCand {
 
 /// One chunk of the vertex–triangle narrow phase: candidates, inner list, output, scratch.
 type VtChunkItem<'a> = (
-    (&'a mut Vec<VtCand>, &'a Vec<u32>),
+    (&'a mut Vec<VtCand>, &'a Vec<(u32, f64)>),
     (&'a mut Vec<Active>, &'a mut Vec<Cls>),
 );
+
+/// One chunk of the edge–edge narrow phase: candidates, inner list, output.
+type EeChunkItem<'a> = ((&'a [EeCand], &'a Vec<(u32, f64)>), &'a mut Vec<ActiveEe>);
 
 /// One force-carrying vertex–triangle pair: node `nodes[i]` receives `f[i]`.
 #[derive(Clone, Copy, Debug)]
@@ -331,7 +338,19 @@ pub struct SelfContact {
     vt_nchunks: usize,
     /// Per chunk: indices into `vt_chunks[ci]` of the candidates within the inner radius
     /// `gap + 2·inner margin` at the last inner refresh (ascending, so grouped by vertex).
-    vt_inner: Vec<Vec<u32>>,
+    ///
+    /// Each entry carries the pair's exact distance `d₀` at that refresh: while every node has
+    /// moved at most `δ` since, the pair is at least `d₀ − 2δ` apart, so the narrow phase
+    /// skips it without computing its closest points when `d₀ − 2δ ≥ gap` (and it remembers
+    /// no side: a pair with a side was within the gap at its last evaluation and is always
+    /// evaluated, so the skip changes nothing but the cost).
+    vt_inner: Vec<Vec<(u32, f64)>>,
+    /// The same for the edge–edge list: per chunk of `CHUNK` pairs of `ee`, the indices
+    /// (within the chunk) of the pairs closer than `gap + 2·inner margin` at the last inner
+    /// refresh, with their distance then.
+    ee_inner: Vec<Vec<(u32, f64)>>,
+    /// Largest displacement of any node since the last inner refresh (m): `δ` above.
+    inner_drift: f64,
     /// Positions at the last inner refresh.
     x_inner: Vec<P>,
     inner_valid: bool,
@@ -352,6 +371,17 @@ pub struct SelfContact {
     /// `RISE_ELIGIBLE·gap` (or free) at the last list build.
     edge_eligible: Vec<bool>,
     eligible_edges: Vec<u32>,
+    /// Edges that once joined the edge–edge list between builds (they became bent): they stay
+    /// eligible at the following builds, so an edge whose bend hovers about the threshold
+    /// does not join the list again and again (cost only: an eligible edge that is flat has no
+    /// force-carrying pairs).
+    edge_sticky: Vec<bool>,
+    /// The edges that are on but not eligible: the only ones whose bend must be watched
+    /// between list builds (an edge of this list that becomes bent joins the edge–edge list).
+    ineligible: Vec<u32>,
+    /// `tri_normal`, `edge_rise2` and `edge_bend` hold this step's values (a full bend pass
+    /// ran); otherwise normals and bend weights are computed where needed.
+    bends_full: bool,
 
     list_builds: u64,
     bvh_rebuilds: u64,
@@ -365,9 +395,23 @@ pub struct SelfContact {
     evals_at_build: u64,
     /// Candidates (both kinds) right after the last list build.
     build_candidates: usize,
+    /// Work of the last list build: triangles + contact vertices + eligible edges + BVH leaf
+    /// hits (see [`MARGIN_SHRINK_BELOW`]).
+    build_work: usize,
+    /// BVH leaf hits of the build in progress (integer sums: the same for any split).
+    hits_count: std::sync::atomic::AtomicUsize,
+    /// Entries of the inner lists (both kinds) at the last evaluation.
+    inner_len: usize,
     /// Scratch: edges that became bent since the last list build; BVH query hits.
     new_edges: Vec<u32>,
     hits: Vec<u32>,
+    /// Scratch of [`merge_new_pairs`](Self::merge_new_pairs).
+    ee_new: Vec<EeCand>,
+    ee_merged: Vec<EeCand>,
+    old_to_new: Vec<u32>,
+    new_pos: Vec<u32>,
+    inner_new: Vec<(u32, f64)>,
+    inner_all: Vec<(u32, f64)>,
 }
 
 impl std::fmt::Debug for SelfContact {
@@ -455,6 +499,8 @@ impl SelfContact {
             vt_old_chunks: Vec::new(),
             vt_nchunks: 0,
             vt_inner: Vec::new(),
+            ee_inner: Vec::new(),
+            inner_drift: 0.0,
             x_inner: vec![[0.0; 3]; n_nodes],
             inner_valid: false,
             ee: Vec::new(),
@@ -468,6 +514,9 @@ impl SelfContact {
             edge_bend: Vec::new(),
             edge_eligible: Vec::new(),
             eligible_edges: Vec::new(),
+            ineligible: Vec::new(),
+            edge_sticky: Vec::new(),
+            bends_full: false,
             list_builds: 0,
             bvh_rebuilds: 0,
             margin: options.margin_factor * gap,
@@ -475,8 +524,17 @@ impl SelfContact {
             evals: 0,
             evals_at_build: 0,
             build_candidates: 0,
+            build_work: 0,
+            hits_count: std::sync::atomic::AtomicUsize::new(0),
+            inner_len: 0,
             new_edges: Vec::new(),
             hits: Vec::new(),
+            ee_new: Vec::new(),
+            ee_merged: Vec::new(),
+            old_to_new: Vec::new(),
+            new_pos: Vec::new(),
+            inner_new: Vec::new(),
+            inner_all: Vec::new(),
         };
         if let Stiffness::Constant(k) = options.stiffness {
             s.node_k.fill(k);
@@ -661,7 +719,7 @@ impl SelfContact {
         // 1. Skin check: largest squared displacement since the list was built (an infinite
         //    value flags a non-finite position, looked up only then).
         let margin = self.margin;
-        let small = n < SEQUENTIAL_BELOW;
+        let small = n < SKIN_SEQUENTIAL_BELOW;
         let skin = |((xs, x0s), x1s): ((&[P], &[P]), &[P])| {
             let (mut m, mut mi) = (0.0f64, 0.0f64);
             for ((x, x0), x1) in xs.iter().zip(x0s).zip(x1s) {
@@ -695,14 +753,32 @@ impl SelfContact {
         {
             return Err(ContactError::NonFinitePosition { node });
         }
-        // Bend weights of the edges (edge–edge pairs exist only between bent edges); an edge
-        // that was not eligible at the last list build but is bent now forces a new
-        // edge–edge list.
+        // Bend weights of the edges (edge–edge pairs exist only between bent edges): of all
+        // edges before a list build (eligibility) or when many edges are not eligible (a
+        // flat film: one pass with shared triangle normals is cheaper), else only of the
+        // edges not eligible at the last build (on a curved film, few). An edge of those that
+        // is bent now joins the edge–edge list.
+        let will_build = !self.list_valid || worst > margin * margin;
         let mut ee_stale = false;
+        self.bends_full = false;
         if self.opts.edge_edge {
-            ee_stale = self.update_bends(positions);
+            if will_build || 3 * self.ineligible.len() > self.edges.len() {
+                ee_stale = self.update_bends(positions);
+                self.bends_full = true;
+                if ee_stale && !will_build {
+                    let (on, elig, bend) =
+                        (&self.masks.edge_on, &self.edge_eligible, &self.edge_bend);
+                    self.new_edges.clear();
+                    self.new_edges
+                        .extend((0..self.edges.len() as u32).filter(|&e| {
+                            on[e as usize] && !elig[e as usize] && bend[e as usize] > 0.0
+                        }));
+                }
+            } else {
+                ee_stale = self.check_ineligible(positions);
+            }
         }
-        if !self.list_valid || worst > margin * margin {
+        if will_build {
             if self.list_valid {
                 // Forced by the skin check: the margin may adapt (mask changes and
                 // invalidations say nothing about the motion).
@@ -719,6 +795,9 @@ impl SelfContact {
         if stats.list_rebuilt || !self.inner_valid || worst_inner > inner * inner {
             self.refresh_inner(positions);
             stats.inner_list_rebuilt = true;
+            self.inner_drift = 0.0;
+        } else {
+            self.inner_drift = worst_inner.sqrt();
         }
         stats.candidates = self.candidate_count();
         let t1 = Instant::now();
@@ -731,12 +810,15 @@ impl SelfContact {
     }
 
     /// The adaptive margin rule ([`ContactOptions::adaptive_margin`]), before a list build
-    /// forced by the skin check: halve the margin if the last list was crowded (more than
-    /// [`MARGIN_SHRINK_ABOVE`] candidates per contact vertex), else double it (up to
-    /// [`MARGIN_CAP_ALTITUDE`] × the median altitude) if the last list lasted fewer than
-    /// [`MARGIN_GROW_BELOW`] evaluations and was sparse (fewer than
-    /// [`MARGIN_GROW_MAX_DENSITY`] per contact vertex). Never below `margin_factor·gap`.
-    /// Depends on counts only: the same margins for any number of threads.
+    /// forced by the skin check. With `B` the work of the last build, `I` the evaluations it
+    /// lasted and `S` the work of the last step (see [`MARGIN_SHRINK_BELOW`]): double the
+    /// margin (up to [`MARGIN_CAP_ALTITUDE`] × the median altitude) when `B/I > S` (the
+    /// rebuilds dominate) and the list holds at most a quarter of the crowding limit
+    /// [`MARGIN_SHRINK_ABOVE`] per contact vertex (doubling the margin can about quadruple
+    /// it, and should not make it crowded); halve it (not below `margin_factor·gap`) when the list was crowded
+    /// (more than [`MARGIN_SHRINK_ABOVE`] candidates per contact vertex), or when
+    /// `B/I < S/8` and the inner lists hold more entries than there are nodes. Depends on
+    /// counts only: the same margins for any number of threads.
     fn adapt_margin(&mut self) {
         if !self.opts.adaptive_margin {
             return;
@@ -747,11 +829,14 @@ impl SelfContact {
         } else {
             floor
         };
-        let interval = self.evals - self.evals_at_build;
+        let interval = (self.evals - self.evals_at_build).max(1);
         let density = self.build_candidates as f64 / self.masks.vertices.len().max(1) as f64;
-        if density > MARGIN_SHRINK_ABOVE {
+        let amortised = self.build_work as f64 / interval as f64;
+        let step = (self.n_nodes + self.inner_len) as f64;
+        let list_heavy = self.inner_len > self.n_nodes;
+        if density > MARGIN_SHRINK_ABOVE || (amortised < MARGIN_SHRINK_BELOW * step && list_heavy) {
             self.margin = (0.5 * self.margin).max(floor);
-        } else if interval < MARGIN_GROW_BELOW && density < MARGIN_GROW_MAX_DENSITY {
+        } else if amortised > step && 4.0 * density <= MARGIN_SHRINK_ABOVE {
             self.margin = (2.0 * self.margin).min(cap);
         }
     }
@@ -798,21 +883,23 @@ impl SelfContact {
     /// was rebuilt, which on the nasa-b1 clefting test, whose every edge is bent, cost as
     /// much as the list builds themselves.)
     fn extend_edge_list(&mut self) {
-        let ne = self.edges.len();
-        let (on, elig, bend) = (&self.masks.edge_on, &self.edge_eligible, &self.edge_bend);
-        self.new_edges.clear();
-        self.new_edges.extend(
-            (0..ne as u32)
-                .filter(|&e| on[e as usize] && !elig[e as usize] && bend[e as usize] > 0.0),
-        );
         let r = self.gap + 2.0 * self.margin;
+        for &a in &self.new_edges {
+            self.edge_sticky[a as usize] = true;
+        }
         if !self.edge_tree.built || 4 * self.new_edges.len() > self.eligible_edges.len() {
-            // Few edges in the tree (or none): build it afresh over all eligible edges.
+            // Few edges in the tree (or none): build it afresh over all eligible edges, and
+            // the edge–edge inner list at the positions of the last inner refresh (the drift
+            // is measured from there).
             let xr = std::mem::take(&mut self.x_ref);
             self.build_edge_list(&xr, r);
             self.x_ref = xr;
+            let xi = std::mem::take(&mut self.x_inner);
+            self.refresh_inner_ee(&xi);
+            self.x_inner = xi;
             return;
         }
+        self.ee_new.clear();
         let fat = Vector::splat(r);
         let xr = &self.x_ref;
         let x = |i: u32| Vector::from_array(xr[i as usize]);
@@ -836,7 +923,7 @@ impl SelfContact {
                 }
                 let ss = segment_segment(p0, p1, q0, q1);
                 if (ss.p - ss.q).length_squared() < r * r {
-                    self.ee.push(EeCand {
+                    self.ee_new.push(EeCand {
                         a: a.min(b),
                         b: a.max(b),
                     });
@@ -849,8 +936,111 @@ impl SelfContact {
             );
             self.eligible_edges.push(a);
             self.edge_eligible[a as usize] = true;
+            self.edge_sticky[a as usize] = true;
         }
-        self.ee.sort_unstable();
+        let elig = &self.edge_eligible;
+        self.ineligible.retain(|&e| !elig[e as usize]);
+        self.merge_new_pairs();
+    }
+
+    /// Merges the sorted new edge–edge pairs `ee_new` into the sorted list `ee`, and the inner
+    /// list with them: the old entries keep their distances (their indices shift by the new
+    /// pairs sorted before them), the new pairs closer than `gap + 2·inner margin` at the
+    /// positions of the last inner refresh join with their distance there. Integer work over
+    /// the list, no distance recomputed: the same inner list as a refresh at those positions.
+    fn merge_new_pairs(&mut self) {
+        self.ee_new.sort_unstable();
+        self.ee_new.dedup();
+        let n_old = self.ee.len();
+        // Old index → new index, and the new index of each new pair.
+        self.old_to_new.clear();
+        self.new_pos.clear();
+        self.ee_merged.clear();
+        let (mut i, mut j) = (0, 0);
+        while i < n_old || j < self.ee_new.len() {
+            let take_old = j == self.ee_new.len() || (i < n_old && self.ee[i] < self.ee_new[j]);
+            let k = self.ee_merged.len() as u32;
+            if take_old {
+                self.ee_merged.push(self.ee[i]);
+                self.old_to_new.push(k);
+                i += 1;
+            } else {
+                self.ee_merged.push(self.ee_new[j]);
+                self.new_pos.push(k);
+                j += 1;
+            }
+        }
+        std::mem::swap(&mut self.ee, &mut self.ee_merged);
+        // Inner entries by new global index: the old ones (ascending, the map is monotonic)
+        // merged with the new ones within the inner radius at `x_inner`.
+        let r = self.gap + 2.0 * self.inner_margin();
+        let xi = &self.x_inner;
+        let x = |i: u32| Vector::from_array(xi[i as usize]);
+        let edges = &self.edges;
+        self.inner_new.clear();
+        for (c, &k) in self.ee_new.iter().zip(&self.new_pos) {
+            let (e, f) = (edges[c.a as usize], edges[c.b as usize]);
+            let (p0, p1, q0, q1) = (x(e[0]), x(e[1]), x(f[0]), x(f[1]));
+            if segment_segment_lower_bound(p0, p1, q0, q1) < r {
+                let ss = segment_segment(p0, p1, q0, q1);
+                let d = (ss.p - ss.q).length();
+                if d < r {
+                    self.inner_new.push((k, d));
+                }
+            }
+        }
+        self.inner_all.clear();
+        let nee_old = n_old.div_ceil(CHUNK);
+        let mut jn = 0;
+        for ci in 0..nee_old.min(self.ee_inner.len()) {
+            for &(li, d) in &self.ee_inner[ci] {
+                let k = self.old_to_new[ci * CHUNK + li as usize];
+                while jn < self.inner_new.len() && self.inner_new[jn].0 < k {
+                    self.inner_all.push(self.inner_new[jn]);
+                    jn += 1;
+                }
+                self.inner_all.push((k, d));
+            }
+        }
+        self.inner_all.extend_from_slice(&self.inner_new[jn..]);
+        let nee = self.ee.len().div_ceil(CHUNK);
+        if self.ee_inner.len() < nee {
+            self.ee_inner.resize_with(nee, Vec::new);
+        }
+        for chunk in &mut self.ee_inner[..nee] {
+            chunk.clear();
+        }
+        for &(k, d) in &self.inner_all {
+            let k = k as usize;
+            self.ee_inner[k / CHUNK].push(((k % CHUNK) as u32, d));
+        }
+    }
+
+    /// Bend weights of the edges not eligible at the last list build, each from its own two
+    /// faces; those bent now go to `new_edges`. Returns whether there are any.
+    fn check_ineligible(&mut self, positions: &[P]) -> bool {
+        let tris = &self.triangles;
+        let x = |i: u32| Vector::from_array(positions[i as usize]);
+        let normal_of = |t: u32| {
+            let [a, b, c] = tris[t as usize].map(x);
+            normal(a, b, c).0
+        };
+        self.new_edges.clear();
+        for &e in &self.ineligible {
+            let (_, w) = edge_rise_weight(
+                e as usize,
+                &self.edges,
+                &self.edge_tris,
+                &self.edge_flip,
+                &normal_of,
+                &x,
+                self.gap,
+            );
+            if w > 0.0 {
+                self.new_edges.push(e);
+            }
+        }
+        !self.new_edges.is_empty()
     }
 
     /// Unit normals of all triangles, then the rise `ρ` (m; ∞ on a free edge) and the bend
@@ -866,34 +1056,20 @@ impl SelfContact {
         self.edge_rise2.resize(ne, 0.0);
         self.edge_bend.resize(ne, 0.0);
         let tn = &self.tri_normal;
+        let normal_of = |t: u32| tn[t as usize];
         let edge_tris = &self.edge_tris;
         let edge_flip = &self.edge_flip;
         let edges = &self.edges;
         let gap = self.gap;
-        let (r_min2, r_full2) = ((RISE_MIN * gap).powi(2), (RISE_FULL * gap).powi(2));
         let check = self.list_valid && self.edge_eligible.len() == ne;
         let (elig, on) = (&self.edge_eligible, &self.masks.edge_on);
-        // One pass per edge: squared rise ρ² = L²c/8 (no root unless the weight is in its
-        // ramp), weight, and whether an edge not eligible at the last list build is bent now.
+        // One pass per edge: squared rise, weight, and whether an edge not eligible at the
+        // last list build is bent now.
         let body = |(ci, (r2s, ws)): (usize, (&mut [f64], &mut [f64]))| {
             let mut stale = false;
             for (k, (r2, w)) in r2s.iter_mut().zip(ws.iter_mut()).enumerate() {
                 let e = ci * CHUNK + k;
-                let [t1, t2] = edge_tris[e];
-                if t2 == u32::MAX {
-                    (*r2, *w) = (f64::INFINITY, 1.0);
-                } else {
-                    let c = bend(tn[t1 as usize], tn[t2 as usize], edge_flip[e]).max(0.0);
-                    let [a, b] = edges[e];
-                    *r2 = 0.125 * (x(b) - x(a)).length_squared() * c;
-                    *w = if *r2 <= r_min2 {
-                        0.0
-                    } else if *r2 >= r_full2 {
-                        1.0
-                    } else {
-                        bend_weight_of(r2.sqrt(), gap)
-                    };
-                }
+                (*r2, *w) = edge_rise_weight(e, edges, edge_tris, edge_flip, &normal_of, &x, gap);
                 stale |= check && *w > 0.0 && on[e] && !elig[e];
             }
             stale
@@ -922,6 +1098,8 @@ impl SelfContact {
         self.x_ref.copy_from_slice(positions);
         self.list_valid = true;
         self.evals_at_build = self.evals;
+        self.hits_count
+            .store(0, std::sync::atomic::Ordering::Relaxed);
         if self.margin_cap.is_nan() {
             self.margin_cap = self.margin_cap_of(positions);
         }
@@ -966,6 +1144,7 @@ impl SelfContact {
                 }
             }
             let bvh = &self.tri_tree.bvh;
+            let hits = &self.hits_count;
             let tri_active = &self.tri_active;
             let old = &self.vt_old_chunks[..old_n.min(nchunks)];
             for_each_split!(
@@ -980,11 +1159,13 @@ impl SelfContact {
                     .enumerate(),
                 |(ci, (vs, out)): (usize, (&[u32], &mut Vec<VtCand>))| {
                     out.clear();
+                    let mut n_hits = 0;
                     for &v in vs {
                         let p = Vector::from_array(positions[v as usize]);
                         let q = Aabb::new(p, p);
                         let start = out.len();
                         for t in bvh.intersect_aabb(&q) {
+                            n_hits += 1;
                             let tri = tris[t as usize];
                             if !tri_active[t as usize] || tri.contains(&v) {
                                 continue;
@@ -1000,6 +1181,7 @@ impl SelfContact {
                         }
                         out[start..].sort_unstable();
                     }
+                    hits.fetch_add(n_hits, std::sync::atomic::Ordering::Relaxed);
                     // Carry the remembered sides over (both lists sorted by (v, t)).
                     if let Some(old) = old.get(ci) {
                         let mut j = 0;
@@ -1019,6 +1201,10 @@ impl SelfContact {
 
         self.build_edge_list(positions, r);
         self.build_candidates = self.candidate_count();
+        self.build_work = self.triangles.len()
+            + self.masks.vertices.len()
+            + self.eligible_edges.len()
+            + self.hits_count.load(std::sync::atomic::Ordering::Relaxed);
         rebuilt
     }
 
@@ -1040,10 +1226,17 @@ impl SelfContact {
             let rho2 = &self.edge_rise2;
             let on = &self.masks.edge_on;
             let r_min2 = (RISE_ELIGIBLE * self.gap).powi(2);
+            self.edge_sticky.resize(edges.len(), false);
+            let sticky = &self.edge_sticky;
             self.edge_eligible
-                .extend((0..edges.len()).map(|e| on[e] && rho2[e] > r_min2));
+                .extend((0..edges.len()).map(|e| on[e] && (rho2[e] > r_min2 || sticky[e])));
             self.eligible_edges
                 .extend((0..edges.len() as u32).filter(|&e| self.edge_eligible[e as usize]));
+            self.ineligible.clear();
+            self.ineligible.extend(
+                (0..edges.len() as u32)
+                    .filter(|&e| on[e as usize] && !self.edge_eligible[e as usize]),
+            );
         } else {
             self.edge_eligible.resize(edges.len(), false);
         }
@@ -1067,6 +1260,7 @@ impl SelfContact {
                 self.ee_chunks.resize_with(nchunks, Vec::new);
             }
             let bvh = &self.edge_tree.bvh;
+            let hits = &self.hits_count;
             let eligible = &self.eligible_edges;
             for_each_split!(
                 small,
@@ -1078,6 +1272,7 @@ impl SelfContact {
                     .zip(self.ee_chunks[..nchunks].par_iter_mut()),
                 |(es, out): (&[u32], &mut Vec<EeCand>)| {
                     out.clear();
+                    let mut n_hits = 0;
                     for &ea in es {
                         let e = edges[ea as usize];
                         let (p0, p1) = (
@@ -1087,6 +1282,7 @@ impl SelfContact {
                         let q = Aabb::new(p0.min(p1), p0.max(p1));
                         let start = out.len();
                         for leaf in bvh.intersect_aabb(&q) {
+                            n_hits += 1;
                             let eb = eligible[leaf as usize];
                             if eb <= ea {
                                 continue;
@@ -1109,6 +1305,7 @@ impl SelfContact {
                         }
                         out[start..].sort_unstable();
                     }
+                    hits.fetch_add(n_hits, std::sync::atomic::Ordering::Relaxed);
                 }
             );
             for c in &self.ee_chunks[..nchunks] {
@@ -1117,8 +1314,9 @@ impl SelfContact {
         }
     }
 
-    /// Inner list: the vertex–triangle candidates closer than `gap + 2·inner margin` now;
-    /// the others forget their side (as a pair clearly apart does in the narrow phase).
+    /// Inner lists: the vertex–triangle and edge–edge candidates closer than
+    /// `gap + 2·inner margin` now, with their distances; the other vertex–triangle pairs forget
+    /// their side (as a pair clearly apart does in the narrow phase).
     fn refresh_inner(&mut self, positions: &[P]) {
         self.x_inner.copy_from_slice(positions);
         self.inner_valid = true;
@@ -1129,7 +1327,8 @@ impl SelfContact {
         let r = self.gap + 2.0 * self.inner_margin();
         let tris = &self.triangles;
         let x = |i: u32| Vector::from_array(positions[i as usize]);
-        let small = self.n_nodes < SEQUENTIAL_BELOW;
+        // Sequential for a short list (the work is per candidate, not per node).
+        let small = self.candidate_count() - self.ee.len() < SEQUENTIAL_BELOW;
         for_each_split!(
             small,
             self.vt_chunks[..nvt]
@@ -1138,19 +1337,56 @@ impl SelfContact {
             self.vt_chunks[..nvt]
                 .par_iter_mut()
                 .zip(self.vt_inner[..nvt].par_iter_mut()),
-            |(cands, inner): (&mut Vec<VtCand>, &mut Vec<u32>)| {
+            |(cands, inner): (&mut Vec<VtCand>, &mut Vec<(u32, f64)>)| {
                 inner.clear();
                 for (i, c) in cands.iter_mut().enumerate() {
                     let p = x(c.v);
                     let [a, b, cc] = tris[c.t as usize].map(x);
-                    let near = point_triangle_lower_bound(p, a, b, cc) < r && {
-                        let pt = point_triangle(p, a, b, cc);
-                        (p - pt.closest).length_squared() < r * r
+                    let d = if point_triangle_lower_bound(p, a, b, cc) < r {
+                        (p - point_triangle(p, a, b, cc).closest).length()
+                    } else {
+                        f64::INFINITY
                     };
-                    if near {
-                        inner.push(i as u32);
+                    if d < r {
+                        inner.push((i as u32, d));
                     } else {
                         c.side = 0;
+                    }
+                }
+            }
+        );
+        self.refresh_inner_ee(positions);
+    }
+
+    /// The edge–edge part of [`refresh_inner`](Self::refresh_inner), at `positions`.
+    fn refresh_inner_ee(&mut self, positions: &[P]) {
+        let r = self.gap + 2.0 * self.inner_margin();
+        let x = |i: u32| Vector::from_array(positions[i as usize]);
+        let small = self.ee.len() < SEQUENTIAL_BELOW;
+        let nee = self.ee.len().div_ceil(CHUNK);
+        if self.ee_inner.len() < nee {
+            self.ee_inner.resize_with(nee, Vec::new);
+        }
+        let edges = &self.edges;
+        for_each_split!(
+            small,
+            self.ee.chunks(CHUNK).zip(self.ee_inner[..nee].iter_mut()),
+            self.ee
+                .par_chunks(CHUNK)
+                .zip(self.ee_inner[..nee].par_iter_mut()),
+            |(cands, inner): (&[EeCand], &mut Vec<(u32, f64)>)| {
+                inner.clear();
+                for (i, c) in cands.iter().enumerate() {
+                    let (e, f) = (edges[c.a as usize], edges[c.b as usize]);
+                    let (p0, p1, q0, q1) = (x(e[0]), x(e[1]), x(f[0]), x(f[1]));
+                    let d = if segment_segment_lower_bound(p0, p1, q0, q1) < r {
+                        let ss = segment_segment(p0, p1, q0, q1);
+                        (ss.p - ss.q).length()
+                    } else {
+                        f64::INFINITY
+                    };
+                    if d < r {
+                        inner.push((i as u32, d));
                     }
                 }
             }
@@ -1174,12 +1410,20 @@ impl SelfContact {
         let node_k = &self.node_k;
         let x = |i: u32| Vector::from_array(positions[i as usize]);
         // Unit normals of this step (computed with the bends when edge–edge pairs are on).
-        let normals = (self.opts.edge_edge && self.tri_normal.len() == tris.len())
+        let normals = (self.bends_full && self.tri_normal.len() == tris.len())
             .then_some(self.tri_normal.as_slice());
+        // A pair farther than `reach` at the last inner refresh cannot be within the gap now
+        // (`vt_inner` docs).
+        let reach = gap + 2.0 * self.inner_drift;
 
         // Vertex–triangle, in chunks that start at a vertex's first candidate, so each
         // vertex's candidates are classified together (feature ownership, module docs).
-        let small = self.n_nodes < SEQUENTIAL_BELOW;
+        // Sequential for short inner lists (the work is per inner candidate).
+        let inner_len = self.vt_inner[..nvt].iter().map(Vec::len).sum::<usize>()
+            + self.ee_inner[..nee].iter().map(Vec::len).sum::<usize>();
+        let small = inner_len < SEQUENTIAL_BELOW;
+        self.inner_len = inner_len;
+        stats.inner_candidates = inner_len;
         for_each_split!(
             small,
             self.vt_chunks[..nvt]
@@ -1198,10 +1442,16 @@ impl SelfContact {
                 out.clear();
                 let mut g0 = 0;
                 while g0 < inner.len() {
-                    let v = cands[inner[g0] as usize].v;
+                    let v = cands[inner[g0].0 as usize].v;
                     let mut g1 = g0 + 1;
-                    while g1 < inner.len() && cands[inner[g1] as usize].v == v {
+                    let mut near = may_touch(&cands[inner[g0].0 as usize], inner[g0].1, reach);
+                    while g1 < inner.len() && cands[inner[g1].0 as usize].v == v {
+                        near |= may_touch(&cands[inner[g1].0 as usize], inner[g1].1, reach);
                         g1 += 1;
+                    }
+                    if !near {
+                        g0 = g1;
+                        continue;
                     }
                     vertex_group(
                         cands,
@@ -1215,6 +1465,7 @@ impl SelfContact {
                         node_k,
                         normals,
                         gap,
+                        reach,
                     );
                     g0 = g1;
                 }
@@ -1224,24 +1475,32 @@ impl SelfContact {
         if self.ee_act_chunks.len() < nee {
             self.ee_act_chunks.resize_with(nee, Vec::new);
         }
-        let bend = &self.edge_bend;
+        // Bend weights: this step's full pass, or each edge's own from its two faces.
+        let bend = (self.bends_full && self.edge_bend.len() == edges.len())
+            .then_some(self.edge_bend.as_slice());
+        let normal_of = |t: u32| {
+            let [a, b, c] = tris[t as usize].map(x);
+            normal(a, b, c).0
+        };
         let edge_tris = &self.edge_tris;
         let edge_flip = &self.edge_flip;
         for_each_split!(
             small,
             self.ee
                 .chunks(CHUNK)
+                .zip(self.ee_inner[..nee].iter())
                 .zip(self.ee_act_chunks[..nee].iter_mut()),
             self.ee
                 .par_chunks(CHUNK)
+                .zip(self.ee_inner[..nee].par_iter())
                 .zip(self.ee_act_chunks[..nee].par_iter_mut()),
-            |(cands, out): (&[EeCand], &mut Vec<ActiveEe>)| {
+            |((cands, inner), out): EeChunkItem<'_>| {
                 out.clear();
-                for c in cands {
-                    let (be, bf) = (bend[c.a as usize], bend[c.b as usize]);
-                    if be == 0.0 || bf == 0.0 {
+                for &(i, d0) in inner {
+                    if d0 >= reach {
                         continue;
                     }
+                    let c = &cands[i as usize];
                     let (e, f) = (edges[c.a as usize], edges[c.b as usize]);
                     let (p0, p1, q0, q1) = (x(e[0]), x(e[1]), x(f[0]), x(f[1]));
                     if segment_segment_lower_bound(p0, p1, q0, q1) >= gap {
@@ -1256,6 +1515,21 @@ impl SelfContact {
                     let sep = ss.p - ss.q;
                     let d = sep.length();
                     if d >= gap || d <= 0.0 {
+                        continue;
+                    }
+                    let (be, bf) = match bend {
+                        Some(b) => (b[c.a as usize], b[c.b as usize]),
+                        None => {
+                            let w = |e: u32| {
+                                edge_rise_weight(
+                                    e as usize, edges, edge_tris, edge_flip, &normal_of, &x, gap,
+                                )
+                                .1
+                            };
+                            (w(c.a), w(c.b))
+                        }
+                    };
+                    if be == 0.0 || bf == 0.0 {
                         continue;
                     }
                     let (w0, dw) = edge_pair_weight(p0, p1, q0, q1, ss.s, ss.t, gap);
@@ -1365,6 +1639,39 @@ impl SelfContact {
     }
 }
 
+/// Squared rise `ρ² = L²c/8` (m², ∞ on a free edge) and bend weight of edge `e`, from the
+/// unit normals of its faces (`normal_of(t)`) and the node positions (`x`). One formula for
+/// the full pass over all edges and for the edges evaluated one by one, so both give the same
+/// bits. No root unless the weight is in its ramp.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn edge_rise_weight(
+    e: usize,
+    edges: &[[u32; 2]],
+    edge_tris: &[[u32; 2]],
+    edge_flip: &[bool],
+    normal_of: &impl Fn(u32) -> Vector,
+    x: &impl Fn(u32) -> Vector,
+    gap: f64,
+) -> (f64, f64) {
+    let [t1, t2] = edge_tris[e];
+    if t2 == u32::MAX {
+        return (f64::INFINITY, 1.0);
+    }
+    let (r_min2, r_full2) = ((RISE_MIN * gap).powi(2), (RISE_FULL * gap).powi(2));
+    let c = bend(normal_of(t1), normal_of(t2), edge_flip[e]).max(0.0);
+    let [a, b] = edges[e];
+    let r2 = 0.125 * (x(b) - x(a)).length_squared() * c;
+    let w = if r2 <= r_min2 {
+        0.0
+    } else if r2 >= r_full2 {
+        1.0
+    } else {
+        bend_weight_of(r2.sqrt(), gap)
+    };
+    (r2, w)
+}
+
 /// Resizes `buf` to `n` and fills entry `i` with `f(i)` in parallel (no allocation once the
 /// buffer has grown).
 fn fill_parallel<T: Send + Copy, F: Fn(usize) -> T + Sync>(buf: &mut Vec<T>, n: usize, f: F) {
@@ -1406,6 +1713,21 @@ struct Cls {
     dist: f64,
 }
 
+/// Placeholder closest point of a candidate skipped as provably beyond the gap.
+const FAR: PointTriangle = PointTriangle {
+    bary: [0.0; 3],
+    closest: Vector::ZERO,
+    in_face: false,
+};
+
+/// Whether a vertex–triangle candidate at distance `d0` at the last inner refresh must be
+/// evaluated: it may be within the gap now (`d0 < reach = gap + 2δ`), or it remembers a side
+/// (it was within the gap at its last evaluation).
+#[inline]
+fn may_touch(c: &VtCand, d0: f64, reach: f64) -> bool {
+    c.side != 0 || d0 < reach
+}
+
 /// The feature of `tri` holding the closest point, from the barycentric pattern.
 #[inline]
 fn feature_of(pt: &PointTriangle, tri: &[u32; 3], tri_edges: &[u32; 3]) -> Feature {
@@ -1434,7 +1756,7 @@ fn feature_of(pt: &PointTriangle, tri: &[u32; 3], tri_edges: &[u32; 3]) -> Featu
 #[allow(clippy::too_many_arguments)]
 fn vertex_group(
     cands: &mut [VtCand],
-    group: &[u32],
+    group: &[(u32, f64)],
     cls: &mut Vec<Cls>,
     out: &mut Vec<Active>,
     x: &impl Fn(u32) -> Vector,
@@ -1444,12 +1766,24 @@ fn vertex_group(
     node_k: &[f64],
     normals: Option<&[Vector]>,
     gap: f64,
+    reach: f64,
 ) {
-    let v = cands[group[0] as usize].v;
+    let v = cands[group[0].0 as usize].v;
     let p = x(v);
     cls.clear();
-    for &gi in group {
+    for &(gi, d0) in group {
         let c = &mut cands[gi as usize];
+        if !may_touch(c, d0, reach) {
+            // Provably beyond the gap, no side to forget: what the exact test would say.
+            cls.push(Cls {
+                t: c.t,
+                feature: Feature::Far,
+                pt: FAR,
+                sep: Vector::ZERO,
+                dist: f64::INFINITY,
+            });
+            continue;
+        }
         let tri = tris[c.t as usize];
         let [a, b, cc] = tri.map(x);
         let pt = point_triangle(p, a, b, cc);
@@ -1473,7 +1807,7 @@ fn vertex_group(
             dist,
         });
     }
-    for (i, &gi) in group.iter().enumerate() {
+    for (i, &(gi, _)) in group.iter().enumerate() {
         let Cls {
             feature,
             pt,

@@ -9,7 +9,7 @@ use cleft_contact::{ContactOptions, SelfContact, Stiffness};
 use common::*;
 
 const GAP: f64 = 0.001;
-const STEPS: usize = 240;
+const STEPS: usize = 160;
 
 /// Two 48×48 sheets of 2 cm cells (4 802 nodes: above the size below which every loop runs
 /// on the calling thread), jittered ±gap in z (bent edges), the upper one starting 6 gaps up.
@@ -27,14 +27,14 @@ fn sheets() -> (Vec<P>, Vec<[u32; 3]>) {
     mesh
 }
 
-/// Positions at step `k`: the upper sheet comes down by 0.04·gap per step to 0.6·gap above
+/// Positions at step `k`: the upper sheet comes down by 0.06·gap per step to 0.6·gap above
 /// the lower one, slides by 0.03·gap per step and carries a travelling wave of amplitude
 /// 0.8·gap (edges bend and unbend: newly bent edges join the edge–edge list); the lower
 /// sheet breathes with a standing wave. Per-step displacements up to ~0.1·gap: the fixed
 /// margin (0.5·gap) is exceeded every few steps.
 fn at(x0: &[P], n_lower: usize, k: usize) -> Vec<P> {
     let t = k as f64;
-    let drop = (0.04 * GAP * t).min(5.4 * GAP);
+    let drop = (0.06 * GAP * t).min(5.4 * GAP);
     x0.iter()
         .enumerate()
         .map(|(i, p)| {
@@ -50,9 +50,11 @@ fn at(x0: &[P], n_lower: usize, k: usize) -> Vec<P> {
         .collect()
 }
 
+/// Force bits, energy bits, (vertex–triangle, edge–edge) pairs of one step.
+type StepBits = (Vec<[u64; 3]>, u64, (usize, usize));
+
 struct Run {
-    /// Per step: force bits, energy bits, (vertex–triangle, edge–edge) pairs.
-    steps: Vec<(Vec<[u64; 3]>, u64, (usize, usize))>,
+    steps: Vec<StepBits>,
     list_builds: u64,
     edge_extensions: usize,
     max_margin: f64,

@@ -216,15 +216,23 @@ proptest! {
                 // Right after a broad phase the list is exactly the pairs within r (with the
                 // margin of this list: it adapts to the motion).
                 let r = gap + 2.0 * c.margin();
-                let (bvt, bee) = brute(&pos, &tris, r);
-                // Edge–edge candidates only between edges bent past 2.5° (or free).
-                let bee: Vec<_> = bee
-                    .into_iter()
+                let (bvt, bee_all) = brute(&pos, &tris, r);
+                // Edge–edge candidates: at least every pair of edges with a rise past
+                // RISE_ELIGIBLE·gap (or free); edges that became bent between earlier builds
+                // stay eligible, so the list may hold more pairs, all of them within r.
+                let bee: Vec<_> = bee_all
+                    .iter()
+                    .copied()
                     .filter(|(e, f)| eligible(&pos, &tris, *e, gap) && eligible(&pos, &tris, *f, gap))
                     .collect();
                 let (cvt, cee) = c.candidates();
                 prop_assert_eq!(&cvt, &bvt, "step {}", step);
-                prop_assert_eq!(&cee, &bee, "step {}", step);
+                for p in &bee {
+                    prop_assert!(cee.contains(p), "missing {:?} at step {}", p, step);
+                }
+                for p in &cee {
+                    prop_assert!(bee_all.contains(p), "extra {:?} at step {}", p, step);
+                }
             }
             // At every step the force-carrying pairs are exactly the owned pairs within the gap.
             let (gvt, gee) = brute_active(&pos, &tris, gap);

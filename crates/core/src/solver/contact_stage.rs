@@ -57,6 +57,8 @@ pub struct ContactReport {
     pub inner_refreshes: u64,
     /// Largest number of candidate pairs (Verlet list, both kinds) at any evaluation.
     pub max_candidates: usize,
+    /// Largest number of them in the narrow phase's inner lists at any evaluation.
+    pub max_inner_candidates: usize,
     /// Wall time spent in contact (broad + narrow phase), s.
     pub time_s: f64,
     /// Of which in the skin check and broad phase, s.
@@ -196,6 +198,7 @@ impl ContactStage {
         r.edge_list_builds += s.edge_list_rebuilt as u64;
         r.inner_refreshes += s.inner_list_rebuilt as u64;
         r.max_candidates = r.max_candidates.max(s.candidates);
+        r.max_inner_candidates = r.max_inner_candidates.max(s.inner_candidates);
         self.time += s.broad_phase + s.narrow_phase;
         self.broad += s.broad_phase;
         r.time_s = self.time.as_secs_f64();
