@@ -26,9 +26,14 @@
 //!   (per node); both trigger a new broad phase.
 //! - After a jump in positions nothing is needed (the skin check sees it); after replacing the
 //!   positions wholesale [`SelfContact::invalidate`] is harmless.
-//! - Cost: one O(n) skin check plus the narrow phase over the Verlet candidate list; the broad
-//!   phase (BVH refit/rebuild + queries) runs only when a node has moved more than the margin
-//!   (`0.5·gap` by default) since the last list. See docs/PERFORMANCE.md.
+//! - Cost: one O(n) skin check plus the narrow phase over the inner candidate list (pairs
+//!   provably beyond the gap skipped without closest points); the broad phase (BVH refit or
+//!   rebuild, and queries) runs only when a node has moved more than the margin since the last
+//!   list. The
+//!   margin starts at `0.5·gap` and adapts to the motion and the mesh (counted work, so
+//!   deterministic; `ContactOptions::adaptive_margin`). None of this changes which pairs carry
+//!   force (`tests/adaptive_margin.rs` compares the force bits with a fresh broad phase per
+//!   step). See docs/PERFORMANCE.md.
 //!
 //! The energy in [`ContactStats::energy`] is the exact potential of the forces (a relaxation
 //! that monitors total energy can add it).

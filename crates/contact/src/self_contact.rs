@@ -7,9 +7,22 @@
 //!    bend weights are refreshed too (triangle normals, then one dot product per edge); an
 //!    edge that has become bent since the list was built joins the edge–edge list (queried
 //!    and inserted into the edge tree at the positions of the last build, no new broad phase).
-//!    The margin adapts to the motion (`ContactOptions::adaptive_margin`: doubled while
-//!    builds come more often than every 64 evaluations and the list is sparse, up to a quarter
-//!    of the median triangle altitude; halved when the list is crowded).
+//!    The bends are computed for all edges only before a list build (or when many edges are
+//!    not eligible); between builds only the edges not eligible are watched, and the narrow
+//!    phase computes the bend of an edge where a pair needs it. The margin adapts
+//!    (`ContactOptions::adaptive_margin`, [`SelfContact::compute`]'s `adapt_margin`): doubled
+//!    while the amortised build work exceeds the step work and the list is sparse, up to a
+//!    quarter of the median triangle altitude; halved when the list is crowded or the inner
+//!    list outweighs the builds it saves.
+//!
+//!    Eligibility on a curved film: an edge's rise `(L/2)·sin(β/2)` is compared with the gap,
+//!    so on a coarse balloon mesh with a sub-millimetre gap (set by the tiny triangles at the
+//!    fittings) practically every edge is bent (nasa-b1 at 12x2: 14 754 of 14 800). That is
+//!    the force model (a ridge of such an edge can let another edge slip between its
+//!    vertices), so the broad phase keeps them all; what keeps it cheap is that the list is
+//!    built rarely (adaptive margin), that edges which join between builds are merged in
+//!    without a new broad phase and stay eligible afterwards, and that the per-step bend pass
+//!    runs only over the few edges that are not eligible.
 //! 2. *Broad phase* (only when the skin is exceeded or after a topology/mask change):
 //!    triangle boxes fattened by `r = gap + 2·margin` are written into a
 //!    parry BVH (`insert_or_update_batch_partially_parallel` + `refit_parallel`, or a rebuild
@@ -105,8 +118,10 @@ const SEQUENTIAL_BELOW: usize = 4 * CHUNK;
 const MARGIN_SHRINK_BELOW: f64 = 0.125;
 /// The margin is also halved (not below `margin_factor·gap`) when the last list held more
 /// than this many candidates per contact vertex. A folded sheet with every node of one
-/// layer in contact holds ≈ 3 per contact vertex at the smallest margin.
-const MARGIN_SHRINK_ABOVE: f64 = 16.0;
+/// layer in contact holds ≈ 3 per contact vertex at the smallest margin; the nasa-b1 clefting
+/// test at 12x2 (sliver rings at the fittings) holds 6 at 11 mm and 15 at 22 mm, where the
+/// doubling stops (a quarter of this limit).
+const MARGIN_SHRINK_ABOVE: f64 = 32.0;
 /// Largest adaptive margin, as a fraction of the median triangle altitude at the first list
 /// build: with `gap + 2·margin` below about half the typical altitude, a vertex of a film
 /// not in contact finds few triangles other than its own within the list radius (the
@@ -192,12 +207,18 @@ struct EeCand {
 
 /// One chunk of the vertex–triangle narrow phase: candidates, inner list, output, scratch.
 type VtChunkItem<'a> = (
-    (&'a mut Vec<VtCand>, &'a Vec<(u32, f64)>),
-    (&'a mut Vec<Active>, &'a mut Vec<Cls>),
+    (
+        (&'a mut Vec<VtCand>, &'a Vec<(u32, f64)>),
+        (&'a mut Vec<Active>, &'a mut Vec<Cls>),
+    ),
+    (&'a f64, &'a mut bool),
 );
 
 /// One chunk of the edge–edge narrow phase: candidates, inner list, output.
-type EeChunkItem<'a> = ((&'a [EeCand], &'a Vec<(u32, f64)>), &'a mut Vec<ActiveEe>);
+type EeChunkItem<'a> = (
+    ((&'a [EeCand], &'a Vec<(u32, f64)>), &'a mut Vec<ActiveEe>),
+    &'a f64,
+);
 
 /// One force-carrying vertex–triangle pair: node `nodes[i]` receives `f[i]`.
 #[derive(Clone, Copy, Debug)]
@@ -345,6 +366,13 @@ pub struct SelfContact {
     /// no side: a pair with a side was within the gap at its last evaluation and is always
     /// evaluated, so the skip changes nothing but the cost).
     vt_inner: Vec<Vec<(u32, f64)>>,
+    /// Per chunk of the inner lists: the smallest `d₀`, and (vertex–triangle) whether a
+    /// candidate remembers a side. A chunk whose smallest `d₀ − 2δ` is at least the gap and
+    /// that remembers no side is skipped whole: the narrow phase of a film not in contact
+    /// then costs one comparison per chunk.
+    vt_min: Vec<f64>,
+    vt_sided: Vec<bool>,
+    ee_min: Vec<f64>,
     /// The same for the edge–edge list: per chunk of `CHUNK` pairs of `ee`, the indices
     /// (within the chunk) of the pairs closer than `gap + 2·inner margin` at the last inner
     /// refresh, with their distance then.
@@ -499,6 +527,9 @@ impl SelfContact {
             vt_old_chunks: Vec::new(),
             vt_nchunks: 0,
             vt_inner: Vec::new(),
+            vt_min: Vec::new(),
+            vt_sided: Vec::new(),
+            ee_min: Vec::new(),
             ee_inner: Vec::new(),
             inner_drift: 0.0,
             x_inner: vec![[0.0; 3]; n_nodes],
@@ -1014,6 +1045,7 @@ impl SelfContact {
             let k = k as usize;
             self.ee_inner[k / CHUNK].push(((k % CHUNK) as u32, d));
         }
+        self.ee_summaries();
     }
 
     /// Bend weights of the edges not eligible at the last list build, each from its own two
@@ -1355,7 +1387,26 @@ impl SelfContact {
                 }
             }
         );
+        self.vt_min.clear();
+        self.vt_sided.clear();
+        for (inner, cands) in self.vt_inner[..nvt].iter().zip(&self.vt_chunks[..nvt]) {
+            self.vt_min
+                .push(inner.iter().map(|e| e.1).fold(f64::INFINITY, f64::min));
+            self.vt_sided
+                .push(inner.iter().any(|&(i, _)| cands[i as usize].side != 0));
+        }
         self.refresh_inner_ee(positions);
+    }
+
+    /// Smallest `d₀` of every edge–edge inner chunk.
+    fn ee_summaries(&mut self) {
+        let nee = self.ee.len().div_ceil(CHUNK);
+        self.ee_min.clear();
+        self.ee_min.extend(
+            self.ee_inner[..nee]
+                .iter()
+                .map(|inner| inner.iter().map(|e| e.1).fold(f64::INFINITY, f64::min)),
+        );
     }
 
     /// The edge–edge part of [`refresh_inner`](Self::refresh_inner), at `positions`.
@@ -1391,6 +1442,7 @@ impl SelfContact {
                 }
             }
         );
+        self.ee_summaries();
     }
 
     fn narrow(&mut self, positions: &[P], forces_out: &mut [P], stats: &mut ContactStats) {
@@ -1421,7 +1473,20 @@ impl SelfContact {
         // Sequential for short inner lists (the work is per inner candidate).
         let inner_len = self.vt_inner[..nvt].iter().map(Vec::len).sum::<usize>()
             + self.ee_inner[..nee].iter().map(Vec::len).sum::<usize>();
-        let small = inner_len < SEQUENTIAL_BELOW;
+        // The work: entries of the chunks not skipped whole (see `vt_min`).
+        let live = self.vt_inner[..nvt]
+            .iter()
+            .zip(self.vt_min[..nvt].iter().zip(&self.vt_sided[..nvt]))
+            .filter(|(_, (m, sided))| **m < reach || **sided)
+            .map(|(inner, _)| inner.len())
+            .sum::<usize>()
+            + self.ee_inner[..nee]
+                .iter()
+                .zip(&self.ee_min[..nee])
+                .filter(|(_, m)| **m < reach)
+                .map(|(inner, _)| inner.len())
+                .sum::<usize>();
+        let small = live < SEQUENTIAL_BELOW;
         self.inner_len = inner_len;
         stats.inner_candidates = inner_len;
         for_each_split!(
@@ -1429,7 +1494,12 @@ impl SelfContact {
             self.vt_chunks[..nvt]
                 .iter_mut()
                 .zip(self.vt_inner[..nvt].iter())
-                .zip(act_vt.iter_mut().zip(self.cls_chunks[..nvt].iter_mut())),
+                .zip(act_vt.iter_mut().zip(self.cls_chunks[..nvt].iter_mut()))
+                .zip(
+                    self.vt_min[..nvt]
+                        .iter()
+                        .zip(self.vt_sided[..nvt].iter_mut())
+                ),
             self.vt_chunks[..nvt]
                 .par_iter_mut()
                 .zip(self.vt_inner[..nvt].par_iter())
@@ -1437,9 +1507,17 @@ impl SelfContact {
                     act_vt
                         .par_iter_mut()
                         .zip(self.cls_chunks[..nvt].par_iter_mut())
+                )
+                .zip(
+                    self.vt_min[..nvt]
+                        .par_iter()
+                        .zip(self.vt_sided[..nvt].par_iter_mut())
                 ),
-            |((cands, inner), (out, cls)): VtChunkItem<'_>| {
+            |(((cands, inner), (out, cls)), (min_d0, sided)): VtChunkItem<'_>| {
                 out.clear();
+                if *min_d0 >= reach && !*sided {
+                    return;
+                }
                 let mut g0 = 0;
                 while g0 < inner.len() {
                     let v = cands[inner[g0].0 as usize].v;
@@ -1469,6 +1547,7 @@ impl SelfContact {
                     );
                     g0 = g1;
                 }
+                *sided = inner.iter().any(|&(i, _)| cands[i as usize].side != 0);
             }
         );
 
@@ -1489,13 +1568,18 @@ impl SelfContact {
             self.ee
                 .chunks(CHUNK)
                 .zip(self.ee_inner[..nee].iter())
-                .zip(self.ee_act_chunks[..nee].iter_mut()),
+                .zip(self.ee_act_chunks[..nee].iter_mut())
+                .zip(self.ee_min[..nee].iter()),
             self.ee
                 .par_chunks(CHUNK)
                 .zip(self.ee_inner[..nee].par_iter())
-                .zip(self.ee_act_chunks[..nee].par_iter_mut()),
-            |((cands, inner), out): EeChunkItem<'_>| {
+                .zip(self.ee_act_chunks[..nee].par_iter_mut())
+                .zip(self.ee_min[..nee].par_iter()),
+            |(((cands, inner), out), min_d0): EeChunkItem<'_>| {
                 out.clear();
+                if *min_d0 >= reach {
+                    return;
+                }
                 for &(i, d0) in inner {
                     if d0 >= reach {
                         continue;
