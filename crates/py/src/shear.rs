@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use cleft_core::CoreError;
+use cleft_core::materials::sf420::Superposition;
 use cleft_core::observer::{Observer, Observers};
 use cleft_core::procedure::shear::{self as core_shear, ShearConfig, ShearMethod, ShearResult};
 use cleft_core::record_observer::{RecordObserver, RecordOptions};
@@ -70,6 +71,7 @@ fn shear_config(
     method_name: &str,
     triangles: i64,
     tests_file: Option<&str>,
+    superposition: Superposition,
 ) -> PyResult<ShearConfig> {
     let m = method(py, method_name)?;
     let n = in_range(py, "triangles", triangles, TRIANGLES)?;
@@ -99,7 +101,7 @@ fn shear_config(
                     format!("no SF420 test '{name}'; the file has {}", known.join(", ")),
                 )
             })?;
-            Ok(ShearConfig::sf420(t, inc, n, m))
+            Ok(ShearConfig::sf420_with(t, inc, n, m, superposition))
         }
         _ => Err(errors::input(
             py,
@@ -178,7 +180,7 @@ fn run_detached(
 /// `_cleft.shear(...)` → dict with `summary`, the arrays, `history`, `segments`, `files`; see
 /// `cleft.shear` for the arguments.
 #[pyfunction]
-#[pyo3(signature = (material, test, increments, method, triangles, out, progress, tests_file))]
+#[pyo3(signature = (material, test, increments, method, triangles, out, progress, tests_file, superposition))]
 fn shear<'py>(
     py: Python<'py>,
     material: &str,
@@ -189,9 +191,22 @@ fn shear<'py>(
     out: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
     tests_file: Option<&str>,
+    superposition: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let sup = match superposition {
+        "separate" => Superposition::Separate,
+        "coupled" => Superposition::Coupled,
+        _ => {
+            return Err(errors::input(
+                py,
+                Some("superposition"),
+                None,
+                format!("'{superposition}' is not a superposition; use 'separate' or 'coupled'"),
+            ));
+        }
+    };
     let cfg = shear_config(
-        py, material, test, increments, method, triangles, tests_file,
+        py, material, test, increments, method, triangles, tests_file, sup,
     )?;
     let case = match material {
         "isotropic" => ShearCase::Isotropic,
@@ -207,7 +222,11 @@ fn shear<'py>(
         // were finalised as incomplete; raise that exception, not the core's Interrupted
         return Err(e);
     }
-    let o = run.map_err(|e| errors::core(py, e))?;
+    let mut o = run.map_err(|e| errors::core(py, e))?;
+    if material == "sf420" {
+        // as `cleft shear --json` reports it
+        o.summary["superposition"] = serde_json::json!(superposition);
+    }
     let d = PyDict::new(py);
     d.set_item("summary", json_to_py(py, &o.summary)?)?;
     d.set_item("reference_positions", matrix(py, o.reference_positions, 3))?;

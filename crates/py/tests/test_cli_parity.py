@@ -22,7 +22,8 @@ import pytest
 import cleft
 
 ROOT = Path(__file__).resolve().parents[3]
-TIMINGS = {"wall_s"}
+# wall-clock timings: the run time, and the contact stage's own time per step
+TIMINGS = {"wall_s", "time_s", "broad_s"}
 
 
 @pytest.fixture(scope="module")
@@ -45,7 +46,8 @@ def cli_summary(exe: Path, args: list[str], cwd: Path, command: str = "shear") -
 
 
 def without_timings(v):
-    """The value with every ``wall_s`` removed, at any depth (per-step tables have them too)."""
+    """The value with every timing of ``TIMINGS`` removed, at any depth (per-step tables have them
+    too)."""
     if isinstance(v, dict):
         return {k: without_timings(x) for k, x in v.items() if k not in TIMINGS}
     if isinstance(v, list):

@@ -51,14 +51,25 @@ def test_keyboard_interrupt_from_callback_leaves_incomplete_mcap(tmp_path):
 
 
 def test_sigint_while_solving_raises_keyboard_interrupt(tmp_path):
-    # a run of a few seconds (2 000 triangles explicit); SIGINT arrives while it steps
-    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
-    timer.start()
+    # a run of a few seconds (2 000 triangles explicit); SIGINT arrives while it steps. The
+    # timer starts at the solver's first progress report, not at a fixed time from the call: on
+    # a loaded machine a fixed 0.3 s timer fired while the run was still being set up or after
+    # it had finished (seen once in CI).
+    timers = []
+
+    def arm(d):
+        if not timers and d["event"] == "progress":
+            t = threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT))
+            timers.append(t)
+            t.start()
+
     try:
         with pytest.raises(KeyboardInterrupt):
-            cleft.shear(triangles=2000, method="explicit", out=tmp_path)
+            cleft.shear(triangles=2000, method="explicit", out=tmp_path, progress=arm)
     finally:
-        timer.cancel()
+        for t in timers:
+            t.cancel()
+    assert timers, "the solver reported no progress"
     _assert_incomplete_run(tmp_path)
 
 

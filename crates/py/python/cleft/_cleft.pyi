@@ -23,6 +23,7 @@ def shear(
     out: Optional[str],
     progress: _Progress,
     tests_file: Optional[str],
+    superposition: str,
 ) -> Dict[str, Any]:
     """The shear test; returns the fields of :class:`cleft.ShearResult` (``summary``, the
     arrays, ``history``, ``segments``, ``corners``, ``files`` as str, ``progress_calls``)."""

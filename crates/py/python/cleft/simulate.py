@@ -109,6 +109,7 @@ def shear(
     progress: Optional[Progress] = None,
     *,
     tests_file: Optional[Union[str, Path]] = None,
+    superposition: str = "separate",
 ) -> ShearResult:
     """Run the membrane shear test (PROCEDURES.md §1); the same run as ``cleft shear`` with the
     same arguments and defaults, and ``summary`` equal to its ``--json`` output.
@@ -121,7 +122,8 @@ def shear(
     ``shear_*.vtu`` + ``shear.pvd`` and ``force_history.csv`` (an interrupted run leaves them
     finalised, the MCAP marked ``complete = "false"``). ``progress``: a callback, see the module
     docs. ``tests_file``: another SF420 tests table (default: ``$CLEFT_DATA`` or the source
-    tree's ``data/``).
+    tree's ``data/``). ``superposition``: how the SF420 increments combine, ``"separate"``
+    (default, the reference's separate analyses) or ``"coupled"``, like ``--superposition``.
     """
     if tests_file is None:
         data = _data_dir()
@@ -135,6 +137,7 @@ def shear(
         None if out is None else str(out),
         progress,
         None if tests_file is None else str(tests_file),
+        superposition,
     )
     files = [Path(p) for p in raw.pop("files")]
     return ShearResult(out=None if out is None else Path(out), files=files, **raw)
