@@ -51,10 +51,8 @@ def test_keyboard_interrupt_from_callback_leaves_incomplete_mcap(tmp_path):
 
 
 def test_sigint_while_solving_raises_keyboard_interrupt(tmp_path):
-    # a run of a few seconds (2 000 triangles explicit); SIGINT arrives while it steps. The
-    # timer starts at the solver's first progress report, not at a fixed time from the call: on
-    # a loaded machine a fixed 0.3 s timer fired while the run was still being set up or after
-    # it had finished (seen once in CI).
+    # a run of a second or more (2 000 triangles explicit); SIGINT arrives while it steps: the
+    # timer starts at the solver's first progress report, not at a fixed time from the call.
     timers = []
 
     def arm(d):
@@ -63,12 +61,17 @@ def test_sigint_while_solving_raises_keyboard_interrupt(tmp_path):
             timers.append(t)
             t.start()
 
+    # Python's own Ctrl-C handler, whatever the test process inherited: a process started in
+    # the background by a non-interactive shell begins with SIGINT ignored, and Python then
+    # installs no handler (seen in a CI-like run under `nohup … &`)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         with pytest.raises(KeyboardInterrupt):
             cleft.shear(triangles=2000, method="explicit", out=tmp_path, progress=arm)
     finally:
         for t in timers:
             t.cancel()
+        signal.signal(signal.SIGINT, previous)
     assert timers, "the solver reported no progress"
     _assert_incomplete_run(tmp_path)
 
