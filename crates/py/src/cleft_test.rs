@@ -9,7 +9,8 @@ use std::time::Instant;
 use cleft_core::CoreError;
 use cleft_core::cleft_test::figures::write_figures;
 use cleft_core::cleft_test::{
-    CleftFields, CleftMethod, CleftTestConfig, TopFitting, cleft_from_symmetric, symmetric_start,
+    CleftFields, CleftMethod, CleftTestConfig, MCAP_SUMMARY_KEYS, TopFitting, cleft_from_symmetric,
+    symmetric_start,
 };
 use cleft_core::geometry::{Design, Resolution};
 use cleft_core::observer::{Observer, Observers};
@@ -90,15 +91,7 @@ fn run_detached(
         .map_err(|e| CoreError::Output(format!("clefting-test summary: {e}")))?;
     let mut files = Vec::new();
     if let (Some(mut r), Some(dir)) = (rec, out) {
-        for key in [
-            "V_sym_m3",
-            "V_cleft_m3",
-            "CF6",
-            "clefted",
-            "lobes_ingested",
-            "intersections",
-            "converged",
-        ] {
+        for key in MCAP_SUMMARY_KEYS {
             r.summary(key, &summary[key].to_string());
         }
         let reason = if s.converged { "" } else { "not converged" };

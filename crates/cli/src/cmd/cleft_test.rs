@@ -12,7 +12,8 @@ use clap::{Args, ValueEnum};
 use cleft_core::CoreError;
 use cleft_core::cleft_test::figures::write_figures;
 use cleft_core::cleft_test::{
-    CleftMethod, CleftTestConfig, TopFitting, cleft_from_symmetric, symmetric_start,
+    CleftMethod, CleftTestConfig, MCAP_SUMMARY_KEYS, TopFitting, cleft_from_symmetric,
+    symmetric_start,
 };
 use cleft_core::geometry::Design;
 use cleft_core::observer::{Observer, Observers};
@@ -174,15 +175,7 @@ pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
     let s = &test.summary;
     let json = serde_json::to_value(s)?;
     if let Some(mut rec) = recorder {
-        for key in [
-            "V_sym_m3",
-            "V_cleft_m3",
-            "CF6",
-            "clefted",
-            "lobes_ingested",
-            "intersections",
-            "converged",
-        ] {
+        for key in MCAP_SUMMARY_KEYS {
             rec.summary(key, &json[key].to_string());
         }
         rec.finish(s.converged, if s.converged { "" } else { "not converged" })?;

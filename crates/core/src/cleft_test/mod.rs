@@ -9,6 +9,6 @@ pub use measures::{
     lobes_ingested, wrap_angle,
 };
 pub use procedure::{
-    CleftFields, CleftMethod, CleftTest, CleftTestConfig, CleftTestSummary, SymmetricStart,
-    TopFitting, cleft_from_symmetric, cleft_test, seed_patch, symmetric_start,
+    CleftFields, CleftMethod, CleftTest, CleftTestConfig, CleftTestSummary, MCAP_SUMMARY_KEYS,
+    SymmetricStart, TopFitting, cleft_from_symmetric, cleft_test, seed_patch, symmetric_start,
 };

@@ -148,6 +148,18 @@ impl CleftTestConfig {
 /// One step of the test, summarised: the same record as an inflation step.
 pub use crate::procedure::inflate::InflateStep as CleftStepSummary;
 
+/// The summary keys a clefting test's MCAP file records in its summary metadata (the CLI and
+/// Python write the same ones, from the serialised [`CleftTestSummary`]).
+pub const MCAP_SUMMARY_KEYS: [&str; 7] = [
+    "V_sym_m3",
+    "V_cleft_m3",
+    "CF6",
+    "clefted",
+    "lobes_ingested",
+    "intersections",
+    "converged",
+];
+
 /// The figures of a clefting test (the CLI's `--json` keys are these names).
 #[derive(Clone, Debug, Serialize)]
 pub struct CleftTestSummary {
