@@ -94,63 +94,48 @@ impl FilmLaw {
     }
 }
 
-impl MembraneLaw for FilmLaw {
+impl FilmLaw {
+    /// The isotropic elastic part and criterion of the two isotropic variants (`Isotropic` is
+    /// `IsotropicCriterion` with the mixed criterion); `None` for the others.
     #[inline]
-    fn respond(&self, input: &LawInput<'_>) -> MembraneResponse {
-        match self {
-            FilmLaw::Isotropic { young, poisson } => isotropic_response(
-                &IsotropicElastic {
-                    young: *young,
-                    poisson: *poisson,
-                },
+    fn isotropic_parts(&self) -> Option<(IsotropicElastic, WrinklingCriterion)> {
+        match *self {
+            FilmLaw::Isotropic { young, poisson } => Some((
+                IsotropicElastic { young, poisson },
                 WrinklingCriterion::Mixed,
-                &input.strain,
-            ),
+            )),
             FilmLaw::IsotropicCriterion {
                 young,
                 poisson,
                 criterion,
-            } => isotropic_response(
-                &IsotropicElastic {
-                    young: *young,
-                    poisson: *poisson,
-                },
-                *criterion,
-                &input.strain,
-            ),
+            } => Some((IsotropicElastic { young, poisson }, criterion)),
+            _ => None,
+        }
+    }
+}
+
+impl MembraneLaw for FilmLaw {
+    #[inline]
+    fn respond(&self, input: &LawInput<'_>) -> MembraneResponse {
+        if let Some((law, criterion)) = self.isotropic_parts() {
+            return isotropic_response(&law, criterion, &input.strain);
+        }
+        match self {
             FilmLaw::KangIm {
                 stiffness,
                 criterion,
             } => orthotropic_response(stiffness, *criterion, &input.strain),
             FilmLaw::Sf420(f) => f.respond(input),
+            FilmLaw::Isotropic { .. } | FilmLaw::IsotropicCriterion { .. } => unreachable!(),
         }
     }
 
     /// The isotropic laws skip the angle (their one `atan2`); the others return it anyway.
     #[inline]
     fn respond_stress(&self, input: &LawInput<'_>) -> MembraneResponse {
-        match self {
-            FilmLaw::Isotropic { young, poisson } => isotropic_stress(
-                &IsotropicElastic {
-                    young: *young,
-                    poisson: *poisson,
-                },
-                WrinklingCriterion::Mixed,
-                &input.strain,
-            ),
-            FilmLaw::IsotropicCriterion {
-                young,
-                poisson,
-                criterion,
-            } => isotropic_stress(
-                &IsotropicElastic {
-                    young: *young,
-                    poisson: *poisson,
-                },
-                *criterion,
-                &input.strain,
-            ),
-            _ => self.respond(input),
+        match self.isotropic_parts() {
+            Some((law, criterion)) => isotropic_stress(&law, criterion, &input.strain),
+            None => self.respond(input),
         }
     }
 }
