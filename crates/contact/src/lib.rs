@@ -21,6 +21,8 @@
 //! println!("{} pairs, deepest {:.3e} m, energy {:.3e} J", stats.active_pairs(), stats.max_penetration, stats.energy);
 //! # Ok::<(), cleft_contact::ContactError>(())
 //! ```
+//! - A gap per node: [`SelfContact::set_node_gaps`], e.g. from [`gaps_from_altitudes`]
+//!   (a fraction of the altitudes round each node; a pair keeps the smallest gap of its nodes).
 //! - Contact off for a step = don't call `compute`.
 //! - Masks: [`SelfContact::set_triangle_active`] (per triangle), [`SelfContact::set_node_excluded`]
 //!   (per node); both trigger a new broad phase.
@@ -45,12 +47,14 @@
 pub mod distance;
 pub mod edge_weight;
 mod error;
+mod gap;
 pub mod intersect;
 mod options;
 mod self_contact;
 mod topology;
 
 pub use error::ContactError;
+pub use gap::gaps_from_altitudes;
 pub use intersect::{
     count_intersections, degenerate_triangles, intersections, triangles_intersect,
 };

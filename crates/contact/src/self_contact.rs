@@ -24,7 +24,7 @@
 //!    without a new broad phase and stay eligible afterwards, and that the per-step bend pass
 //!    runs only over the few edges that are not eligible.
 //! 2. *Broad phase* (only when the skin is exceeded or after a topology/mask change):
-//!    triangle boxes fattened by `r = gap + 2·margin` are written into a
+//!    triangle boxes fattened by `r = gap + 2·margin` (`gap` the largest pair gap) are written into a
 //!    parry BVH (`insert_or_update_batch_partially_parallel` + `refit_parallel`, or a rebuild
 //!    when its SAH cost has degraded) and each contact vertex is queried as a point against
 //!    it. Edge–edge candidates are searched only among *eligible* edges — free edges and
@@ -339,7 +339,15 @@ pub struct SelfContact {
     tri_active: Vec<bool>,
     node_excluded: Vec<bool>,
     masks: Masks,
+    /// The largest pair gap (m): what the broad phase, the margins and the narrow phase's
+    /// skip tests are sized for (a pair's own gap is never larger).
     gap: f64,
+    /// Gap of each node (m); a pair keeps the smallest gap of its nodes
+    /// ([`set_node_gaps`](SelfContact::set_node_gaps)). All `gap` unless set.
+    node_gap: Vec<f64>,
+    /// Gap of each edge, the smaller of its two nodes' (m): what its bend weight is
+    /// measured against.
+    edge_gap: Vec<f64>,
     opts: ContactOptions,
     /// Per-node stiffness candidate: `factor·m/Δt²` (or the constant).
     node_k: Vec<f64>,
@@ -358,24 +366,28 @@ pub struct SelfContact {
     vt_old_chunks: Vec<Vec<VtCand>>,
     vt_nchunks: usize,
     /// Per chunk: indices into `vt_chunks[ci]` of the candidates within the inner radius
-    /// `gap + 2·inner margin` at the last inner refresh (ascending, so grouped by vertex).
+    /// `g + 2·inner margin` at the last inner refresh, `g` the pair's own gap (ascending, so
+    /// grouped by vertex).
     ///
-    /// Each entry carries the pair's exact distance `d₀` at that refresh: while every node has
-    /// moved at most `δ` since, the pair is at least `d₀ − 2δ` apart, so the narrow phase
-    /// skips it without computing its closest points when `d₀ − 2δ ≥ gap` (and it remembers
-    /// no side: a pair with a side was within the gap at its last evaluation and is always
-    /// evaluated, so the skip changes nothing but the cost).
+    /// Each entry carries the pair's clearance `c₀ = d₀ − g` at that refresh (`d₀` its exact
+    /// distance): while every node has moved at most `δ` since, the pair is at least
+    /// `d₀ − 2δ` apart, so the narrow phase skips it without computing its closest points
+    /// when `c₀ ≥ 2δ` (and it remembers no side: a pair with a side was within the gap at its
+    /// last evaluation and is always evaluated, so the skip changes nothing but the cost).
+    /// The Verlet list is per pair in the same way: a pair is kept at a build when
+    /// `d < g + 2·margin`, so pairs whose nodes have small gaps (fine triangles) do not
+    /// crowd the lists with the radius the largest gap needs.
     vt_inner: Vec<Vec<(u32, f64)>>,
-    /// Per chunk of the inner lists: the smallest `d₀`, and (vertex–triangle) whether a
-    /// candidate remembers a side. A chunk whose smallest `d₀ − 2δ` is at least the gap and
+    /// Per chunk of the inner lists: the smallest clearance `c₀`, and (vertex–triangle)
+    /// whether a candidate remembers a side. A chunk whose smallest `c₀` is at least `2δ` and
     /// that remembers no side is skipped whole: the narrow phase of a film not in contact
     /// then costs one comparison per chunk.
     vt_min: Vec<f64>,
     vt_sided: Vec<bool>,
     ee_min: Vec<f64>,
     /// The same for the edge–edge list: per chunk of `CHUNK` pairs of `ee`, the indices
-    /// (within the chunk) of the pairs closer than `gap + 2·inner margin` at the last inner
-    /// refresh, with their distance then.
+    /// (within the chunk) of the pairs closer than `g + 2·inner margin` at the last inner
+    /// refresh (`g` the pair's gap), with their clearance then.
     ee_inner: Vec<Vec<(u32, f64)>>,
     /// Largest displacement of any node since the last inner refresh (m): `δ` above.
     inner_drift: f64,
@@ -514,6 +526,8 @@ impl SelfContact {
             node_excluded,
             masks: m,
             gap,
+            node_gap: vec![gap; n_nodes],
+            edge_gap: Vec::new(),
             opts: options,
             node_k: vec![0.0; n_nodes],
             masses_set: false,
@@ -567,15 +581,67 @@ impl SelfContact {
             inner_new: Vec::new(),
             inner_all: Vec::new(),
         };
+        s.edge_gap = vec![gap; s.edges.len()];
         if let Stiffness::Constant(k) = options.stiffness {
             s.node_k.fill(k);
         }
         Ok(s)
     }
 
-    /// The contact gap (m).
+    /// The contact gap (m): the one gap of every pair, or the largest of the node gaps
+    /// ([`set_node_gaps`](Self::set_node_gaps)).
     pub fn gap(&self) -> f64 {
         self.gap
+    }
+
+    /// The gap of each node (m).
+    pub fn node_gaps(&self) -> &[f64] {
+        &self.node_gap
+    }
+
+    /// Gives every node its own gap (m, positive and finite): a pair then keeps its surfaces
+    /// the **smallest** gap of its (three or four) nodes apart, and an edge's bend weight is
+    /// measured against the smaller gap of its two nodes. The candidate list is rebuilt at
+    /// the next step; the margins restart from `margin_factor ·` the largest gap.
+    ///
+    /// Why per node: a single gap must be below about half the smallest triangle altitude
+    /// of the whole mesh (else flat film touches itself across one element), so a few
+    /// small triangles (the ones at a balloon's fittings) would set a sub-millimetre gap for
+    /// a hull of 20 cm triangles — a gap a relaxation's per-iteration motion, or the pressure
+    /// pressing two layers together against the mass-scaled penalty, gets through. With
+    /// `g_i = f · (smallest altitude of the triangles at node i)` ([`gaps_from_altitudes`])
+    /// every pair's gap is below `f` times the altitude of the triangles round its vertex,
+    /// so the flat-film condition holds pair by pair while the gap grows with the mesh.
+    ///
+    /// The smallest of the nodes' gaps, not a blend: the same pair gap wherever a vertex
+    /// lands on the patch of triangles round a node whose own gap is the smallest (the common
+    /// case on a graded mesh: the vertex's own gap), so the hand-over between features stays
+    /// continuous there; where two neighbouring triangles' gaps differ, the energy jumps by
+    /// `½k(g₁ − g₂)²` at most as a vertex passes from one to the other.
+    pub fn set_node_gaps(&mut self, gaps: &[f64]) -> Result<(), ContactError> {
+        if gaps.len() != self.n_nodes {
+            return Err(ContactError::LengthMismatch {
+                what: "node gaps",
+                per: "node",
+                expected: self.n_nodes,
+                got: gaps.len(),
+            });
+        }
+        if let Some(&g) = gaps.iter().find(|g| !(g.is_finite() && **g > 0.0)) {
+            return Err(ContactError::BadGap(g));
+        }
+        self.node_gap.copy_from_slice(gaps);
+        self.edge_gap.clear();
+        self.edge_gap.extend(
+            self.edges
+                .iter()
+                .map(|e| gaps[e[0] as usize].min(gaps[e[1] as usize])),
+        );
+        self.gap = gaps.iter().copied().fold(0.0, f64::max);
+        self.margin = self.opts.margin_factor * self.gap;
+        self.list_valid = false;
+        self.inner_valid = false;
+        Ok(())
     }
 
     /// The Verlet margin of the current candidate list (m): `margin_factor · gap`, or what
@@ -949,11 +1015,13 @@ impl SelfContact {
                     continue;
                 }
                 let (q0, q1) = (x(f[0]), x(f[1]));
-                if segment_segment_lower_bound(p0, p1, q0, q1) >= r {
+                // The pair's own radius (as at a build).
+                let rp = r - self.gap + self.edge_gap[a as usize].min(self.edge_gap[b as usize]);
+                if segment_segment_lower_bound(p0, p1, q0, q1) >= rp {
                     continue;
                 }
                 let ss = segment_segment(p0, p1, q0, q1);
-                if (ss.p - ss.q).length_squared() < r * r {
+                if (ss.p - ss.q).length_squared() < rp * rp {
                     self.ee_new.push(EeCand {
                         a: a.min(b),
                         b: a.max(b),
@@ -976,7 +1044,7 @@ impl SelfContact {
 
     /// Merges the sorted new edge–edge pairs `ee_new` into the sorted list `ee`, and the inner
     /// list with them: the old entries keep their distances (their indices shift by the new
-    /// pairs sorted before them), the new pairs closer than `gap + 2·inner margin` at the
+    /// pairs sorted before them), the new pairs closer than `g + 2·inner margin` (`g` the pair's gap) at the
     /// positions of the last inner refresh join with their distance there. Integer work over
     /// the list, no distance recomputed: the same inner list as a refresh at those positions.
     fn merge_new_pairs(&mut self) {
@@ -1004,19 +1072,21 @@ impl SelfContact {
         std::mem::swap(&mut self.ee, &mut self.ee_merged);
         // Inner entries by new global index: the old ones (ascending, the map is monotonic)
         // merged with the new ones within the inner radius at `x_inner`.
-        let r = self.gap + 2.0 * self.inner_margin();
+        let r_in = 2.0 * self.inner_margin();
         let xi = &self.x_inner;
         let x = |i: u32| Vector::from_array(xi[i as usize]);
         let edges = &self.edges;
+        let edge_gap = &self.edge_gap;
         self.inner_new.clear();
         for (c, &k) in self.ee_new.iter().zip(&self.new_pos) {
             let (e, f) = (edges[c.a as usize], edges[c.b as usize]);
             let (p0, p1, q0, q1) = (x(e[0]), x(e[1]), x(f[0]), x(f[1]));
-            if segment_segment_lower_bound(p0, p1, q0, q1) < r {
+            let g = edge_gap[c.a as usize].min(edge_gap[c.b as usize]);
+            if segment_segment_lower_bound(p0, p1, q0, q1) < g + r_in {
                 let ss = segment_segment(p0, p1, q0, q1);
-                let d = (ss.p - ss.q).length();
-                if d < r {
-                    self.inner_new.push((k, d));
+                let clearance = (ss.p - ss.q).length() - g;
+                if clearance < r_in {
+                    self.inner_new.push((k, clearance));
                 }
             }
         }
@@ -1066,7 +1136,7 @@ impl SelfContact {
                 &self.edge_flip,
                 &normal_of,
                 &x,
-                self.gap,
+                self.edge_gap[e as usize],
             );
             if w > 0.0 {
                 self.new_edges.push(e);
@@ -1092,7 +1162,7 @@ impl SelfContact {
         let edge_tris = &self.edge_tris;
         let edge_flip = &self.edge_flip;
         let edges = &self.edges;
-        let gap = self.gap;
+        let edge_gap = &self.edge_gap;
         let check = self.list_valid && self.edge_eligible.len() == ne;
         let (elig, on) = (&self.edge_eligible, &self.masks.edge_on);
         // One pass per edge: squared rise, weight, and whether an edge not eligible at the
@@ -1101,7 +1171,8 @@ impl SelfContact {
             let mut stale = false;
             for (k, (r2, w)) in r2s.iter_mut().zip(ws.iter_mut()).enumerate() {
                 let e = ci * CHUNK + k;
-                (*r2, *w) = edge_rise_weight(e, edges, edge_tris, edge_flip, &normal_of, &x, gap);
+                (*r2, *w) =
+                    edge_rise_weight(e, edges, edge_tris, edge_flip, &normal_of, &x, edge_gap[e]);
                 stale |= check && *w > 0.0 && on[e] && !elig[e];
             }
             stale
@@ -1178,6 +1249,8 @@ impl SelfContact {
             let bvh = &self.tri_tree.bvh;
             let hits = &self.hits_count;
             let tri_active = &self.tri_active;
+            let node_gap = &self.node_gap;
+            let margin = self.margin;
             let old = &self.vt_old_chunks[..old_n.min(nchunks)];
             for_each_split!(
                 small,
@@ -1202,12 +1275,14 @@ impl SelfContact {
                             if !tri_active[t as usize] || tri.contains(&v) {
                                 continue;
                             }
+                            // The pair's own radius: its gap (≤ the largest, `r`'s) + 2·margin.
+                            let rp = vt_gap(node_gap, v, &tri) + 2.0 * margin;
                             let [a, b, c] = tri.map(|i| Vector::from_array(positions[i as usize]));
-                            if point_triangle_lower_bound(p, a, b, c) >= r {
+                            if point_triangle_lower_bound(p, a, b, c) >= rp {
                                 continue;
                             }
                             let pt = point_triangle(p, a, b, c);
-                            if (p - pt.closest).length_squared() < r * r {
+                            if (p - pt.closest).length_squared() < rp * rp {
                                 out.push(VtCand { v, t, side: 0 });
                             }
                         }
@@ -1242,7 +1317,7 @@ impl SelfContact {
 
     /// Edge–edge broad phase at `positions` with search radius `r`: the eligible edges (on,
     /// and a rise past `RISE_ELIGIBLE·gap` or free), a BVH built afresh over them, and the
-    /// pairs closer than `r`. Run with every list build (`r = gap + 2·margin`), and by
+    /// pairs closer than `r − gap + g` (`g` the pair's gap). Run with every list build (`r = gap + 2·margin`), and by
     /// [`extend_edge_list`](Self::extend_edge_list) at the positions of the last build when
     /// many edges became bent since then.
     fn build_edge_list(&mut self, positions: &[P], r: f64) {
@@ -1257,11 +1332,12 @@ impl SelfContact {
         if self.opts.edge_edge {
             let rho2 = &self.edge_rise2;
             let on = &self.masks.edge_on;
-            let r_min2 = (RISE_ELIGIBLE * self.gap).powi(2);
+            let edge_gap = &self.edge_gap;
+            let r_min2 = |e: usize| (RISE_ELIGIBLE * edge_gap[e]).powi(2);
             self.edge_sticky.resize(edges.len(), false);
             let sticky = &self.edge_sticky;
             self.edge_eligible
-                .extend((0..edges.len()).map(|e| on[e] && (rho2[e] > r_min2 || sticky[e])));
+                .extend((0..edges.len()).map(|e| on[e] && (rho2[e] > r_min2(e) || sticky[e])));
             self.eligible_edges
                 .extend((0..edges.len() as u32).filter(|&e| self.edge_eligible[e as usize]));
             self.ineligible.clear();
@@ -1294,6 +1370,9 @@ impl SelfContact {
             let bvh = &self.edge_tree.bvh;
             let hits = &self.hits_count;
             let eligible = &self.eligible_edges;
+            let edge_gap = &self.edge_gap;
+            // The pair's own radius: `r` less what its gap is below the largest.
+            let slack = self.gap;
             for_each_split!(
                 small,
                 elist
@@ -1327,11 +1406,12 @@ impl SelfContact {
                                 Vector::from_array(positions[f[0] as usize]),
                                 Vector::from_array(positions[f[1] as usize]),
                             );
-                            if segment_segment_lower_bound(p0, p1, q0, q1) >= r {
+                            let rp = r - slack + edge_gap[ea as usize].min(edge_gap[eb as usize]);
+                            if segment_segment_lower_bound(p0, p1, q0, q1) >= rp {
                                 continue;
                             }
                             let ss = segment_segment(p0, p1, q0, q1);
-                            if (ss.p - ss.q).length_squared() < r * r {
+                            if (ss.p - ss.q).length_squared() < rp * rp {
                                 out.push(EeCand { a: ea, b: eb });
                             }
                         }
@@ -1347,7 +1427,7 @@ impl SelfContact {
     }
 
     /// Inner lists: the vertex–triangle and edge–edge candidates closer than
-    /// `gap + 2·inner margin` now, with their distances; the other vertex–triangle pairs forget
+    /// `g + 2·inner margin` now (`g` each pair's gap), with their clearances `d − g`; the other vertex–triangle pairs forget
     /// their side (as a pair clearly apart does in the narrow phase).
     fn refresh_inner(&mut self, positions: &[P]) {
         self.x_inner.copy_from_slice(positions);
@@ -1356,8 +1436,9 @@ impl SelfContact {
         if self.vt_inner.len() < nvt {
             self.vt_inner.resize_with(nvt, Vec::new);
         }
-        let r = self.gap + 2.0 * self.inner_margin();
+        let r_in = 2.0 * self.inner_margin();
         let tris = &self.triangles;
+        let node_gap = &self.node_gap;
         let x = |i: u32| Vector::from_array(positions[i as usize]);
         // Sequential for a short list (the work is per candidate, not per node).
         let small = self.candidate_count() - self.ee.len() < SEQUENTIAL_BELOW;
@@ -1373,14 +1454,16 @@ impl SelfContact {
                 inner.clear();
                 for (i, c) in cands.iter_mut().enumerate() {
                     let p = x(c.v);
-                    let [a, b, cc] = tris[c.t as usize].map(x);
-                    let d = if point_triangle_lower_bound(p, a, b, cc) < r {
-                        (p - point_triangle(p, a, b, cc).closest).length()
+                    let tri = tris[c.t as usize];
+                    let g = vt_gap(node_gap, c.v, &tri);
+                    let [a, b, cc] = tri.map(x);
+                    let clearance = if point_triangle_lower_bound(p, a, b, cc) < g + r_in {
+                        (p - point_triangle(p, a, b, cc).closest).length() - g
                     } else {
                         f64::INFINITY
                     };
-                    if d < r {
-                        inner.push((i as u32, d));
+                    if clearance < r_in {
+                        inner.push((i as u32, clearance));
                     } else {
                         c.side = 0;
                     }
@@ -1398,7 +1481,7 @@ impl SelfContact {
         self.refresh_inner_ee(positions);
     }
 
-    /// Smallest `d₀` of every edge–edge inner chunk.
+    /// Smallest clearance `c₀` of every edge–edge inner chunk.
     fn ee_summaries(&mut self) {
         let nee = self.ee.len().div_ceil(CHUNK);
         self.ee_min.clear();
@@ -1411,9 +1494,10 @@ impl SelfContact {
 
     /// The edge–edge part of [`refresh_inner`](Self::refresh_inner), at `positions`.
     fn refresh_inner_ee(&mut self, positions: &[P]) {
-        let r = self.gap + 2.0 * self.inner_margin();
+        let r_in = 2.0 * self.inner_margin();
         let x = |i: u32| Vector::from_array(positions[i as usize]);
         let small = self.ee.len() < SEQUENTIAL_BELOW;
+        let edge_gap = &self.edge_gap;
         let nee = self.ee.len().div_ceil(CHUNK);
         if self.ee_inner.len() < nee {
             self.ee_inner.resize_with(nee, Vec::new);
@@ -1430,14 +1514,15 @@ impl SelfContact {
                 for (i, c) in cands.iter().enumerate() {
                     let (e, f) = (edges[c.a as usize], edges[c.b as usize]);
                     let (p0, p1, q0, q1) = (x(e[0]), x(e[1]), x(f[0]), x(f[1]));
-                    let d = if segment_segment_lower_bound(p0, p1, q0, q1) < r {
+                    let g = edge_gap[c.a as usize].min(edge_gap[c.b as usize]);
+                    let clearance = if segment_segment_lower_bound(p0, p1, q0, q1) < g + r_in {
                         let ss = segment_segment(p0, p1, q0, q1);
-                        (ss.p - ss.q).length()
+                        (ss.p - ss.q).length() - g
                     } else {
                         f64::INFINITY
                     };
-                    if d < r {
-                        inner.push((i as u32, d));
+                    if clearance < r_in {
+                        inner.push((i as u32, clearance));
                     }
                 }
             }
@@ -1446,7 +1531,6 @@ impl SelfContact {
     }
 
     fn narrow(&mut self, positions: &[P], forces_out: &mut [P], stats: &mut ContactStats) {
-        let gap = self.gap;
         let nvt = self.vt_nchunks;
         let nee = self.ee.len().div_ceil(CHUNK);
         if self.act_chunks.len() < nvt {
@@ -1460,13 +1544,15 @@ impl SelfContact {
         let edges = &self.edges;
         let tri_edges = &self.tri_edges;
         let node_k = &self.node_k;
+        let node_gap = &self.node_gap;
+        let edge_gap = &self.edge_gap;
         let x = |i: u32| Vector::from_array(positions[i as usize]);
         // Unit normals of this step (computed with the bends when edge–edge pairs are on).
         let normals = (self.bends_full && self.tri_normal.len() == tris.len())
             .then_some(self.tri_normal.as_slice());
-        // A pair farther than `reach` at the last inner refresh cannot be within the gap now
-        // (`vt_inner` docs).
-        let reach = gap + 2.0 * self.inner_drift;
+        // A pair whose clearance (distance − its gap) was `reach` or more at the last inner
+        // refresh cannot be within its gap now (`vt_inner` docs).
+        let reach = 2.0 * self.inner_drift;
 
         // Vertex–triangle, in chunks that start at a vertex's first candidate, so each
         // vertex's candidates are classified together (feature ownership, module docs).
@@ -1541,8 +1627,8 @@ impl SelfContact {
                         tri_edges,
                         edges,
                         node_k,
+                        node_gap,
                         normals,
-                        gap,
                         reach,
                     );
                     g0 = g1;
@@ -1587,6 +1673,9 @@ impl SelfContact {
                     let c = &cands[i as usize];
                     let (e, f) = (edges[c.a as usize], edges[c.b as usize]);
                     let (p0, p1, q0, q1) = (x(e[0]), x(e[1]), x(f[0]), x(f[1]));
+                    // The pair's gap: the smaller of its edges' (module docs of
+                    // `set_node_gaps`); at most `gap`, the largest.
+                    let gap = edge_gap[c.a as usize].min(edge_gap[c.b as usize]);
                     if segment_segment_lower_bound(p0, p1, q0, q1) >= gap {
                         continue;
                     }
@@ -1606,7 +1695,13 @@ impl SelfContact {
                         None => {
                             let w = |e: u32| {
                                 edge_rise_weight(
-                                    e as usize, edges, edge_tris, edge_flip, &normal_of, &x, gap,
+                                    e as usize,
+                                    edges,
+                                    edge_tris,
+                                    edge_flip,
+                                    &normal_of,
+                                    &x,
+                                    edge_gap[e as usize],
                                 )
                                 .1
                             };
@@ -1654,7 +1749,7 @@ impl SelfContact {
                             n2.map(x),
                             [pos_of(ea), pos_of(eb)],
                             edge_flip[edge as usize],
-                            gap,
+                            edge_gap[edge as usize],
                         );
                         let scale = phi * w0 * b_other;
                         for (tri, gt) in [(n1, g[0]), (n2, g[1])] {
@@ -1756,6 +1851,16 @@ fn edge_rise_weight(
     (r2, w)
 }
 
+/// The gap of the vertex–triangle pair (`v`, `tri`): the smallest of its four nodes'
+/// ([`SelfContact::set_node_gaps`]).
+#[inline]
+fn vt_gap(node_gap: &[f64], v: u32, tri: &[u32; 3]) -> f64 {
+    node_gap[v as usize]
+        .min(node_gap[tri[0] as usize])
+        .min(node_gap[tri[1] as usize])
+        .min(node_gap[tri[2] as usize])
+}
+
 /// Resizes `buf` to `n` and fills entry `i` with `f(i)` in parallel (no allocation once the
 /// buffer has grown).
 fn fill_parallel<T: Send + Copy, F: Fn(usize) -> T + Sync>(buf: &mut Vec<T>, n: usize, f: F) {
@@ -1804,9 +1909,9 @@ const FAR: PointTriangle = PointTriangle {
     in_face: false,
 };
 
-/// Whether a vertex–triangle candidate at distance `d0` at the last inner refresh must be
-/// evaluated: it may be within the gap now (`d0 < reach = gap + 2δ`), or it remembers a side
-/// (it was within the gap at its last evaluation).
+/// Whether a vertex–triangle candidate of clearance `d0` (distance − its gap) at the last inner
+/// refresh must be evaluated: it may be within its gap now (`d0 < reach = 2δ`), or it
+/// remembers a side (it was within the gap at its last evaluation).
 #[inline]
 fn may_touch(c: &VtCand, d0: f64, reach: f64) -> bool {
     c.side != 0 || d0 < reach
@@ -1848,12 +1953,14 @@ fn vertex_group(
     tri_edges: &[[u32; 3]],
     edges: &[[u32; 2]],
     node_k: &[f64],
+    node_gap: &[f64],
     normals: Option<&[Vector]>,
-    gap: f64,
     reach: f64,
 ) {
     let v = cands[group[0].0 as usize].v;
     let p = x(v);
+    // The gap of a pair: the smallest of its four nodes' (`SelfContact::set_node_gaps`).
+    let pair_gap = |tri: &[u32; 3]| vt_gap(node_gap, v, tri);
     cls.clear();
     for &(gi, d0) in group {
         let c = &mut cands[gi as usize];
@@ -1877,7 +1984,7 @@ fn vertex_group(
         // the pair comes closer (it cannot cross the face without coming within the gap
         // first). Such a triangle has no say in ownership either: every feature it contains
         // is at least as far, so none of them carries a force.
-        let feature = if dist >= gap {
+        let feature = if dist >= pair_gap(&tri) {
             c.side = 0;
             Feature::Far
         } else {
@@ -1927,6 +2034,7 @@ fn vertex_group(
                 (dist, sep / dist)
             }
         };
+        let gap = pair_gap(&tri);
         if d >= gap || u == Vector::ZERO {
             continue;
         }

@@ -62,6 +62,12 @@ struct Run {
 
 /// `fresh`: a new broad phase at every step (no Verlet list at all: the reference).
 fn run(adaptive: bool, fresh: bool, threads: usize) -> Run {
+    run_with(adaptive, fresh, threads, false)
+}
+
+/// As [`run`]; `varied`: every node its own gap, between 0.3 and 1 gap
+/// (`SelfContact::set_node_gaps`; a pair keeps the smallest of its nodes').
+fn run_with(adaptive: bool, fresh: bool, threads: usize, varied: bool) -> Run {
     let (x0, tris) = sheets();
     let n_lower = 49 * 49;
     let opts = ContactOptions {
@@ -75,6 +81,11 @@ fn run(adaptive: bool, fresh: bool, threads: usize) -> Run {
         .unwrap();
     pool.install(|| {
         let mut c = SelfContact::new(x0.len(), &tris, GAP, opts).unwrap();
+        if varied {
+            let mut rng = Rng(11);
+            let gaps: Vec<f64> = (0..x0.len()).map(|_| rng.uniform(0.3, 1.0) * GAP).collect();
+            c.set_node_gaps(&gaps).unwrap();
+        }
         let mut out = Run {
             steps: Vec::new(),
             list_builds: 0,
@@ -151,6 +162,42 @@ fn adaptive_margin_changes_the_cost_not_the_forces() {
         assert_eq!(a.2, b.2, "pairs at step {k}");
         assert_eq!(a.1, b.1, "energy bits at step {k}");
         assert!(a.0 == b.0, "force bits differ at step {k}");
+        assert!(b == c, "1 and 2 threads differ at step {k}");
+    }
+}
+
+#[test]
+fn node_gaps_keep_the_lists_complete() {
+    // Per-pair radii in the Verlet and inner lists (a pair is kept within its own gap
+    // + 2·margin): along the same trajectory, with a gap per node, the forces have the same
+    // bits as with a fresh broad phase at every step, for the fixed and adaptive margins and
+    // one or two threads; and fewer pairs carry force than with the one (largest) gap.
+    let fresh = run_with(false, true, 2, true);
+    let fixed = run_with(false, false, 2, true);
+    let adaptive = run_with(true, false, 2, true);
+    let serial = run_with(true, false, 1, true);
+    let uniform = run(false, false, 2);
+    let total = |r: &Run| {
+        r.steps
+            .iter()
+            .map(|s| s.2)
+            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1))
+    };
+    let (vt, ee) = total(&fixed);
+    let (vt_u, ee_u) = total(&uniform);
+    eprintln!("pairs with node gaps: vt {vt} ee {ee}; one gap: vt {vt_u} ee {ee_u}");
+    assert!(vt > 1_000 && ee > 10, "vt {vt}, ee {ee}");
+    assert!(vt < vt_u && ee <= ee_u);
+    for (k, (((r, a), b), c)) in fresh
+        .steps
+        .iter()
+        .zip(&fixed.steps)
+        .zip(&adaptive.steps)
+        .zip(&serial.steps)
+        .enumerate()
+    {
+        assert!(r == a, "fixed margin differs from a fresh broad phase at step {k}");
+        assert!(a == b, "adaptive margin differs at step {k}");
         assert!(b == c, "1 and 2 threads differ at step {k}");
     }
 }

@@ -342,3 +342,90 @@ fn strip_folded_flat_onto_itself_by_a_moving_edge() {
     let c = r.contact.unwrap();
     assert!(c.on && c.max_active_pairs > 10, "{c:?}");
 }
+
+/// How the gap is chosen in [`pressed_with_sliver`].
+#[derive(Clone, Copy, Debug)]
+enum GapRule {
+    /// One gap, 0.2 × the smallest altitude of the whole mesh.
+    Uniform,
+    /// 0.2 × the smallest altitude round each node (`enable_contact_by_altitude`).
+    PerNode,
+}
+
+/// The pressed sheets of [`pressed`] plus one small fixed triangle far away (altitude 5 mm, as
+/// the slivers at a balloon's fittings), which sets a uniform gap of 1 mm.
+fn pressed_with_sliver(rule: GapRule) -> (Simulation, StepReport, f64) {
+    let mut b = ModelBuilder::new();
+    let (lower, _) = sheet(&mut b, 13, 13, 0.1, 1.0, |u, v| [u - 0.15, v - 0.15, 0.0]);
+    let (upper, upper_tris) = sheet(&mut b, 8, 8, 0.125, 1.0 / 1.005, |u, v| [u, v, 0.05]);
+    let f = b.add_film(film());
+    let sliver = [[5.0, 5.0, 0.0], [5.1, 5.0, 0.0], [5.05, 5.005, 0.0]];
+    let s = sliver.map(|p| b.add_node(p));
+    b.add_triangle(s, sliver.map(|p| [p[0], p[1]]), f);
+    let model = b.build().unwrap();
+    let h_min = model
+        .triangles
+        .height
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    assert!((h_min - 0.005).abs() < 1e-4, "sliver altitude {h_min}");
+    let mut sim = Simulation::new(model);
+    sim.constraints.fix_all(&lower, &sim.state);
+    sim.constraints.fix_all(&boundary(&upper, 8, 8), &sim.state);
+    sim.constraints.fix_all(&s, &sim.state);
+    sim.add_load(
+        Box::new(Pressure {
+            p: 60.0,
+            tris: upper_tris.clone(),
+        }),
+        Amplitude::Linear {
+            t0: 0.0,
+            t1: 1.0,
+            a0: 0.0,
+            a1: 1.0,
+        },
+    );
+    match rule {
+        GapRule::Uniform => sim.enable_contact(0.2 * h_min, ContactOptions::default()),
+        GapRule::PerNode => sim.enable_contact_by_altitude(0.2, ContactOptions::default()),
+    }
+    .unwrap();
+    let step = Step::quasi_static("press", 1.0, relax_settings());
+    let report = sim.run_step(&step, &mut NoObserver).unwrap();
+    let low = lowest(&sim, &upper_tris);
+    (sim, report, low)
+}
+
+#[test]
+fn node_gaps_hold_a_pressed_sheet_that_a_gap_set_by_one_small_triangle_lets_through() {
+    // Regression (issue 6, nasa-b1 at thesis resolution with contact on ended with 558
+    // intersecting pairs): one gap for the whole mesh is set by its smallest triangle, here
+    // 1 mm; the mass-scaled penalty k = 0.05·m cannot hold 60 Pa on 0.125 m cells within 2 mm,
+    // so the pressed sheet goes through the lower one. With a gap per node (0.2 × the
+    // altitudes round it: ≈ 14 mm between the two sheets) it rests on it.
+    let (uni, _, low_uni) = pressed_with_sliver(GapRule::Uniform);
+    let (per, r_per, low_per) = pressed_with_sliver(GapRule::PerNode);
+    let n_uni = intersections(&uni);
+    let n_per = intersections(&per);
+    eprintln!(
+        "uniform gap: {n_uni} intersections, lowest z {low_uni:.4}; node gaps: {n_per}, {low_per:.4}"
+    );
+    assert!(
+        n_uni > 0,
+        "uniform 1 mm gap: lowest z {low_uni}, no intersection"
+    );
+    assert!(r_per.converged, "{r_per:?}");
+    assert_eq!(n_per, 0, "node gaps: lowest z {low_per}");
+    let c = r_per.contact.unwrap();
+    let gaps = per.contact.as_ref().unwrap().contact().node_gaps().to_vec();
+    // The pair gap between the sheets: the smaller, the lower sheet's 0.2·0.1/√2.
+    let g_pair = 0.2 * 0.1 / 2f64.sqrt();
+    assert!(
+        (gaps[0] - g_pair).abs() < 1e-12,
+        "corner node gap {}",
+        gaps[0]
+    );
+    assert!(low_per > 0.0 && low_per < g_pair, "lowest z {low_per}");
+    assert!(c.max_penetration < g_pair, "{c:?}");
+}

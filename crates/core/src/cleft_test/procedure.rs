@@ -114,10 +114,13 @@ pub struct CleftTestConfig {
     pub contact: bool,
     /// How the top fitting is held during the test; default [`TopFitting::Held`].
     pub top_fitting: TopFitting,
-    /// Contact gap as a fraction of the smallest reference triangle altitude of the hull. 0.2:
-    /// the contact model needs the gap below about half the smallest altitude (else flat film
-    /// touches itself across one element), with a margin for the in-plane distortion of wrinkled
-    /// elements.
+    /// Contact gap of each node as a fraction of the smallest reference altitude of its film
+    /// triangles (`Simulation::enable_contact_by_altitude`; a pair keeps the smallest gap of
+    /// its nodes). 0.2: the contact model needs the gap below about half the altitude (else
+    /// flat film touches itself across one element), with a margin for the in-plane
+    /// distortion of wrinkled elements. Per node, not one gap for the hull: the slivers at the
+    /// fittings (7 mm altitude at thesis resolution) would set 1.4 mm for 20 cm triangles,
+    /// and nasa-b1 went through itself (558 intersecting pairs with contact on).
     pub contact_gap_fraction: f64,
 }
 
@@ -647,15 +650,8 @@ pub fn cleft_from_symmetric(
     let mut converged = steps.iter().all(|s| s.converged);
     let mut seed_lateral = 0.0;
     if cfg.contact {
-        let h_min = sim
-            .model
-            .triangles
-            .height
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min);
-        sim.enable_contact(
-            cfg.contact_gap_fraction * h_min,
+        sim.enable_contact_by_altitude(
+            cfg.contact_gap_fraction,
             crate::contact::ContactOptions::default(),
         )?;
     }

@@ -239,6 +239,33 @@ impl Simulation {
         Ok(())
     }
 
+    /// Switch self-contact on with a gap per node: `fraction` × the smallest reference
+    /// altitude of the node's film triangles (`contact::gaps_from_altitudes`; a pair keeps
+    /// the smallest gap of its nodes, `SelfContact::set_node_gaps`). Use it on a mesh whose
+    /// triangle sizes vary: one gap for all would be set by the smallest triangles (a
+    /// balloon's fitting slivers: 1.4 mm on a hull of 20 cm triangles at thesis resolution),
+    /// a gap the relaxation's motion and the pressed film get through. `fraction < ½` keeps
+    /// the flat film out of contact with itself; 0.2 leaves room for wrinkled distortion.
+    pub fn enable_contact_by_altitude(
+        &mut self,
+        fraction: f64,
+        options: ContactOptions,
+    ) -> Result<()> {
+        let tris = &self.model.triangles;
+        let gaps = crate::contact::gaps_from_altitudes(
+            self.model.n_nodes(),
+            &tris.nodes,
+            &tris.height,
+            fraction,
+        )
+        .map_err(core_error)?;
+        // Built with a placeholder gap, replaced by the node gaps before any evaluation.
+        let mut stage = ContactStage::new(&self.model, 1.0, options)?;
+        stage.contact.set_node_gaps(&gaps).map_err(core_error)?;
+        self.contact = Some(stage);
+        Ok(())
+    }
+
     /// Remove the contact stage.
     pub fn disable_contact(&mut self) {
         self.contact = None;
