@@ -2,8 +2,10 @@
 //!
 //! The bar shows the step name, its progress (time fraction for explicit steps, load-increment
 //! fraction for quasi-static ones) and the current relative residual; it draws to stderr and
-//! hides itself when stderr is not a terminal. Ctrl-C sets a flag; `should_stop` returns it, so
-//! the solver ends the step and the recorders finalise their files as "incomplete".
+//! hides itself when stderr is not a terminal. Ctrl-C (SIGINT), SIGTERM and SIGHUP set a flag
+//! (ctrlc's `termination` feature: a scheduler's or `timeout`'s stop is an interruption too);
+//! `should_stop` returns it, so the solver ends the step and the recorders finalise their files
+//! as "incomplete".
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -12,7 +14,7 @@ use cleft_core::observer::{Observer, StepInfo};
 use cleft_core::solver::StepReport;
 use indicatif::{ProgressBar, ProgressStyle};
 
-/// The process-wide Ctrl-C flag (installed once).
+/// The process-wide interrupt flag (SIGINT, SIGTERM, SIGHUP; installed once).
 pub fn interrupt_flag() -> Arc<AtomicBool> {
     static FLAG: std::sync::OnceLock<Arc<AtomicBool>> = std::sync::OnceLock::new();
     FLAG.get_or_init(|| {

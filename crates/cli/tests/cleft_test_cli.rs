@@ -84,3 +84,48 @@ fn bad_resolution_exits_2_naming_the_flag() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--resolution"));
 }
+
+#[test]
+fn sigterm_finalises_the_files_as_interrupted() {
+    // A run stopped by SIGTERM (a scheduler's or `timeout`'s stop, not only Ctrl-C) ends the
+    // step, finalises the MCAP file as incomplete and leaves no `.partial` file behind.
+    let out = std::env::temp_dir().join(format!("cleft-cli-sigterm-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let nasa_b1 = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/designs/nasa-b1.toml");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cleft"))
+        .args(["cleft-test", nasa_b1, "--resolution", "12x2", "--out"])
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The first frame of the clefting steps is written once the symmetric state is solved
+    // (seconds); the seed step then runs for tens of seconds.
+    let first = out.join("cleft-test_000000.vtu");
+    let t0 = std::time::Instant::now();
+    while !first.is_file() {
+        assert!(t0.elapsed().as_secs() < 300, "no frame written");
+        assert!(child.try_wait().unwrap().is_none(), "ended before any frame");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("interrupted"), "{stderr}");
+    assert!(out.join("cleft-test.mcap").is_file(), "{stderr}");
+    assert!(!out.join("cleft-test.mcap.partial").exists());
+    let inspect = Command::new(env!("CARGO_BIN_EXE_cleft"))
+        .arg("inspect")
+        .arg(out.join("cleft-test.mcap"))
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&inspect.stdout);
+    assert!(inspect.status.success(), "{text}");
+    assert!(text.contains("interrupted"), "{text}");
+    let _ = std::fs::remove_dir_all(&out);
+}
