@@ -147,6 +147,12 @@ fn adaptive_margin_changes_the_cost_not_the_forces() {
         fixed.list_builds, adaptive.list_builds, adaptive.edge_extensions
     );
     assert!(adaptive.edge_extensions > 0);
+    assert_same_bits(&fresh, &fixed, &adaptive, &serial);
+}
+
+/// Step by step: the fixed margin gives the bits of a fresh broad phase, the adaptive margin
+/// those of the fixed one, one thread those of two.
+fn assert_same_bits(fresh: &Run, fixed: &Run, adaptive: &Run, serial: &Run) {
     for (k, (((r, a), b), c)) in fresh
         .steps
         .iter()
@@ -188,16 +194,5 @@ fn node_gaps_keep_the_lists_complete() {
     eprintln!("pairs with node gaps: vt {vt} ee {ee}; one gap: vt {vt_u} ee {ee_u}");
     assert!(vt > 1_000 && ee > 10, "vt {vt}, ee {ee}");
     assert!(vt < vt_u && ee <= ee_u);
-    for (k, (((r, a), b), c)) in fresh
-        .steps
-        .iter()
-        .zip(&fixed.steps)
-        .zip(&adaptive.steps)
-        .zip(&serial.steps)
-        .enumerate()
-    {
-        assert!(r == a, "fixed margin differs from a fresh broad phase at step {k}");
-        assert!(a == b, "adaptive margin differs at step {k}");
-        assert!(b == c, "1 and 2 threads differ at step {k}");
-    }
+    assert_same_bits(&fresh, &fixed, &adaptive, &serial);
 }

@@ -146,16 +146,12 @@ fn lowest(sim: &Simulation, upper_tris: &[[u32; 3]]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// Pressure 60 Pa ramped on the upper sheet, quasi-static.
-fn pressed(contact: bool) -> (Simulation, StepReport, f64) {
-    let (model, lower, frame, upper_tris) = two_sheets(0.0);
-    let mut sim = Simulation::new(model);
-    sim.constraints.fix_all(&lower, &sim.state);
-    sim.constraints.fix_all(&frame, &sim.state);
+/// 60 Pa on `tris`, ramped linearly over the step (t 0 → 1).
+fn add_pressure(sim: &mut Simulation, tris: &[[u32; 3]]) {
     sim.add_load(
         Box::new(Pressure {
             p: 60.0,
-            tris: upper_tris.clone(),
+            tris: tris.to_vec(),
         }),
         Amplitude::Linear {
             t0: 0.0,
@@ -164,6 +160,15 @@ fn pressed(contact: bool) -> (Simulation, StepReport, f64) {
             a1: 1.0,
         },
     );
+}
+
+/// Pressure 60 Pa ramped on the upper sheet, quasi-static.
+fn pressed(contact: bool) -> (Simulation, StepReport, f64) {
+    let (model, lower, frame, upper_tris) = two_sheets(0.0);
+    let mut sim = Simulation::new(model);
+    sim.constraints.fix_all(&lower, &sim.state);
+    sim.constraints.fix_all(&frame, &sim.state);
+    add_pressure(&mut sim, &upper_tris);
     sim.enable_contact(GAP, ContactOptions::default()).unwrap();
     let step = Step::quasi_static("press", 1.0, relax_settings()).with_contact(contact);
     let report = sim.run_step(&step, &mut NoObserver).unwrap();
@@ -217,18 +222,7 @@ fn sheet_slides_across_another() {
         let mut sim = Simulation::new(model);
         sim.constraints.fix_all(&lower, &sim.state);
         sim.constraints.fix_all(&frame, &sim.state);
-        sim.add_load(
-            Box::new(Pressure {
-                p: 60.0,
-                tris: upper_tris.clone(),
-            }),
-            Amplitude::Linear {
-                t0: 0.0,
-                t1: 1.0,
-                a0: 0.0,
-                a1: 1.0,
-            },
-        );
+        add_pressure(&mut sim, &upper_tris);
         sim.enable_contact(GAP, ContactOptions::default()).unwrap();
         let press = Step::quasi_static("press", 1.0, relax_settings()).with_contact(contact);
         sim.run_step(&press, &mut NoObserver).unwrap();
@@ -374,18 +368,7 @@ fn pressed_with_sliver(rule: GapRule) -> (Simulation, StepReport, f64) {
     sim.constraints.fix_all(&lower, &sim.state);
     sim.constraints.fix_all(&boundary(&upper, 8, 8), &sim.state);
     sim.constraints.fix_all(&s, &sim.state);
-    sim.add_load(
-        Box::new(Pressure {
-            p: 60.0,
-            tris: upper_tris.clone(),
-        }),
-        Amplitude::Linear {
-            t0: 0.0,
-            t1: 1.0,
-            a0: 0.0,
-            a1: 1.0,
-        },
-    );
+    add_pressure(&mut sim, &upper_tris);
     match rule {
         GapRule::Uniform => sim.enable_contact(0.2 * h_min, ContactOptions::default()),
         GapRule::PerNode => sim.enable_contact_by_altitude(0.2, ContactOptions::default()),
