@@ -92,12 +92,13 @@ impl ShearResult {
 
 impl Inflation {
     /// The summary of `cleft inflate --json`: the case (`design`, `symmetry` "sector" | "hull",
-    /// `resolution` "MxQ", the load `dp_bottom_Pa`, `gradient_Pa_m`, `gravity_m_s2`), the final
-    /// shape (`volume_m3`, `height_m`, `extent_m`, `max_radius_m`), the strain energy (total,
-    /// film, tendon, and `strain_energy_hull_check_J` of the full hull evaluated from the
-    /// replicated positions — `hull_energy`, from [`Inflation::hull_state`]),
-    /// `equator_tendon_force_N`, `cyclic_asymmetry_m`, the triangle counts, `converged`,
-    /// `iterations`, `wall_s` and the per-step table `steps`.
+    /// `resolution` "MxQ", the load `dp_bottom_Pa`, `gradient_Pa_m`, `gravity_m_s2`, the
+    /// `relaxation` algorithm "kinetic-damping" | "fire"), the final shape (`volume_m3`,
+    /// `height_m`, `extent_m`, `max_radius_m`), the strain energy (total, film, tendon, and
+    /// `strain_energy_hull_check_J` of the full hull evaluated from the replicated positions —
+    /// `hull_energy`, from [`Inflation::hull_state`]), `equator_tendon_force_N`,
+    /// `cyclic_asymmetry_m`, the triangle counts, `converged`, `iterations`, `wall_s` and the
+    /// per-step table `steps`.
     pub fn summary_json(&self, cfg: &InflateConfig, hull_energy: &StrainEnergy) -> Value {
         let s = &self.summary;
         let res = cfg.resolution;
@@ -108,6 +109,7 @@ impl Inflation {
             "dp_bottom_Pa": cfg.dp_bottom,
             "gradient_Pa_m": cfg.gradient,
             "gravity_m_s2": cfg.gravity,
+            "relaxation": cfg.relax.algorithm.name(),
             "volume_m3": s.shape.volume_m3,
             "strain_energy_J": s.strain.total_j,
             "strain_energy_film_J": s.strain.film_j,

@@ -49,7 +49,7 @@ use crate::loads::HydrostaticPressure;
 use crate::measure::{counted_once_volume, shape, strain_energy, stress_fields, tendon_forces};
 use crate::observer::Observer;
 use crate::procedure::inflate::{InflateConfig, Symmetry, inflate};
-use crate::procedure::step::{ExplicitSettings, RelaxSettings, Step};
+use crate::procedure::step::{ExplicitSettings, RelaxSettings, Relaxation, Step};
 use crate::rigid::{AxisMotion, BodyConstraint};
 use crate::solver::{Simulation, StepReport};
 
@@ -91,7 +91,9 @@ pub struct CleftTestConfig {
     pub gravity: f64,
     /// Solution method of the test's steps (the symmetric inflation is always quasi-static).
     pub method: CleftMethod,
-    /// Relaxation settings (quasi-static).
+    /// Relaxation settings of every quasi-static step: the symmetric inflation and full-hull
+    /// relaxation, and the clefting steps with [`CleftMethod::QuasiStatic`]. `relax.algorithm`
+    /// is the CLI's `--relaxation`.
     pub relax: RelaxSettings,
     /// Explicit settings and the analysis time of each explicit step, s.
     pub explicit: ExplicitSettings,
@@ -172,6 +174,9 @@ pub struct CleftTestSummary {
     pub n_triangles: usize,
     /// Method of the test's steps.
     pub method: CleftMethod,
+    /// Relaxation algorithm of every quasi-static step (the symmetric start always, the
+    /// clefting steps with the quasi-static method): `"kinetic-damping"` or `"fire"`.
+    pub relaxation: Relaxation,
     /// Symmetric volume, m³.
     #[serde(rename = "V_sym_m3")]
     pub v_sym_m3: f64,
@@ -751,6 +756,7 @@ pub fn cleft_from_symmetric(
         design: design.name.clone(),
         n_triangles: b.mesh.triangles.len(),
         method: cfg.method,
+        relaxation: cfg.relax.algorithm,
         v_sym_m3: v_sym,
         v_cleft_m3: v_cleft,
         v_cleft_once_m3: once.map_or(f64::NAN, |c| c.once_m3),

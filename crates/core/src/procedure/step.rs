@@ -35,8 +35,10 @@ impl Default for ExplicitSettings {
     }
 }
 
-/// Which relaxation algorithm a quasi-static step uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// Which relaxation algorithm a quasi-static step uses. Serialised (summaries) and named
+/// (CLI `--relaxation`, Python `relaxation=`) in kebab case: `"kinetic-damping"`, `"fire"`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Relaxation {
     /// Dynamic relaxation with fictitious masses and kinetic damping (velocities reset at each
     /// kinetic-energy peak, positions moved back to the peak).
@@ -44,6 +46,24 @@ pub enum Relaxation {
     KineticDamping,
     /// FIRE (Bitzek et al. 2006) on the same fictitious masses.
     Fire,
+}
+
+impl Relaxation {
+    /// Every algorithm (the values the CLI's `--relaxation` and Python's `relaxation=` accept).
+    pub const ALL: [Relaxation; 2] = [Relaxation::KineticDamping, Relaxation::Fire];
+
+    /// `"kinetic-damping"` or `"fire"` (the serialised name).
+    pub fn name(self) -> &'static str {
+        match self {
+            Relaxation::KineticDamping => "kinetic-damping",
+            Relaxation::Fire => "fire",
+        }
+    }
+
+    /// The algorithm called `name` (see [`Relaxation::name`]), if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|r| r.name() == name)
+    }
 }
 
 /// Settings of the quasi-static relaxation (PROCEDURES.md §0).
@@ -159,5 +179,20 @@ impl Step {
     pub fn with_increment(mut self) -> Self {
         self.begin_increment = true;
         self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Relaxation;
+
+    #[test]
+    fn relaxation_names_are_the_serialised_names_and_parse_back() {
+        for r in Relaxation::ALL {
+            let json = serde_json::to_value(r).unwrap();
+            assert_eq!(json, serde_json::Value::String(r.name().into()));
+            assert_eq!(Relaxation::from_name(r.name()), Some(r));
+        }
+        assert_eq!(Relaxation::from_name("Fire"), None);
     }
 }
