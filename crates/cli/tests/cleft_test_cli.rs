@@ -129,3 +129,48 @@ fn sigterm_finalises_the_files_as_interrupted() {
     assert!(text.contains("interrupted"), "{text}");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn fire_relaxation_runs_the_test_and_is_reported() {
+    // Every quasi-static step relaxed with FIRE instead of kinetic damping: the test still
+    // converges, the film does not pass through itself, CF6 is the one of the two volumes, and
+    // the summary says which algorithm ran.
+    let o = Command::new(env!("CARGO_BIN_EXE_cleft"))
+        .args([
+            "cleft-test",
+            &design(),
+            "--resolution",
+            "12x2",
+            "--relaxation",
+            "fire",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["converged"], true);
+    assert_eq!(j["relaxation"], "fire");
+    assert_eq!(j["intersections"], 0);
+    let (vs, vc) = (
+        j["V_sym_m3"].as_f64().unwrap(),
+        j["V_cleft_m3"].as_f64().unwrap(),
+    );
+    assert!(vs > 0.0 && vc > 0.0);
+    assert!((j["CF6"].as_f64().unwrap() - (vc / vs - 1.0) * 100.0).abs() < 1e-12);
+}
+
+#[test]
+fn bad_relaxation_exits_2_naming_the_flag() {
+    let o = Command::new(env!("CARGO_BIN_EXE_cleft"))
+        .args(["cleft-test", &design(), "--relaxation", "foo"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("--relaxation"), "{stderr}");
+    assert!(
+        stderr.contains("kinetic-damping") && stderr.contains("fire"),
+        "{stderr}"
+    );
+}

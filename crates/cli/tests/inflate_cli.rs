@@ -101,3 +101,43 @@ fn inflate_bad_input_exits_2() {
     let out = cleft(&["inflate", "/nonexistent.toml"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn fire_and_kinetic_damping_find_the_same_equilibrium() {
+    // Two different relaxation algorithms stopped at the same relative residual (1e-6) must
+    // reach the same equilibrium: the volume agrees far below the residual-limited accuracy of
+    // either (1e-6 relative), and each summary names its algorithm.
+    let f = test48();
+    let run = |relaxation: &str| {
+        let out = cleft(&[
+            "inflate",
+            &f,
+            "--resolution",
+            "12x2",
+            "--relaxation",
+            relaxation,
+            "--json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let (kd, fire) = (run("kinetic-damping"), run("fire"));
+    assert_eq!(kd["relaxation"], "kinetic-damping");
+    assert_eq!(fire["relaxation"], "fire");
+    assert_eq!(kd["converged"], true);
+    assert_eq!(fire["converged"], true);
+    // the flag reached the solver: a different algorithm takes a different path
+    assert_ne!(kd["iterations"], fire["iterations"]);
+    let (v_kd, v_fire) = (
+        kd["volume_m3"].as_f64().unwrap(),
+        fire["volume_m3"].as_f64().unwrap(),
+    );
+    assert!(
+        ((v_fire - v_kd) / v_kd).abs() < 1e-6,
+        "V kinetic damping {v_kd}, FIRE {v_fire}"
+    );
+}

@@ -22,6 +22,7 @@ use cleft_core::record::{Field, Topology, VtuSeries};
 use cleft_core::record_observer::{RecordObserver, RecordOptions};
 
 use crate::cmd::design_load::{DesignLoadArgs, finite};
+use crate::cmd::relaxation::RelaxationArg;
 use crate::error;
 use crate::progress::Progress;
 
@@ -70,6 +71,10 @@ pub struct CleftTestArgs {
     /// Solution method of the clefting steps.
     #[arg(long, value_enum, default_value = "quasi-static")]
     pub method: MethodArg,
+    /// Relaxation algorithm of every quasi-static step (the symmetric start, and the clefting
+    /// steps with the quasi-static method).
+    #[arg(long, value_enum, default_value = "kinetic-damping")]
+    pub relaxation: RelaxationArg,
     /// Where the symmetric start is solved.
     #[arg(long, value_enum, default_value = "sector")]
     pub start: StartArg,
@@ -103,6 +108,7 @@ pub fn config(a: &CleftTestArgs) -> anyhow::Result<(Design, CleftTestConfig)> {
         MethodArg::QuasiStatic => CleftMethod::QuasiStatic,
         MethodArg::Explicit => CleftMethod::Explicit,
     };
+    cfg.relax.algorithm = a.relaxation.algorithm();
     cfg.contact = a.contact == OnOff::On;
     cfg.top_fitting = match a.top_fitting {
         TopFittingArg::Held => TopFitting::Held,

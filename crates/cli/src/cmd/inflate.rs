@@ -16,6 +16,7 @@ use cleft_core::procedure::inflate::{InflateConfig, Symmetry, inflate, prepare};
 use cleft_core::record_observer::{RecordObserver, RecordOptions};
 
 use crate::cmd::design_load::DesignLoadArgs;
+use crate::cmd::relaxation::RelaxationArg;
 use crate::progress::Progress;
 
 /// Which part of the hull to solve.
@@ -39,6 +40,9 @@ pub struct InflateArgs {
     /// Constant-load restarts after the gradient step (proves convergence).
     #[arg(long, default_value_t = 0)]
     pub hold: usize,
+    /// Relaxation algorithm of every step.
+    #[arg(long, value_enum, default_value = "kinetic-damping")]
+    pub relaxation: RelaxationArg,
     /// Output folder (MCAP, VTU). Nothing is written without it.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -58,6 +62,7 @@ pub fn run(a: InflateArgs) -> anyhow::Result<()> {
     a.design
         .apply_load(&mut cfg.dp_bottom, &mut cfg.gradient, &mut cfg.gravity)?;
     cfg.hold_steps = a.hold;
+    cfg.relax.algorithm = a.relaxation.algorithm();
 
     let mut progress = Progress::new(a.json);
     let mut recorder = match &a.out {

@@ -5,4 +5,5 @@ pub mod design_load;
 pub mod inflate;
 pub mod inspect;
 pub mod materials;
+pub mod relaxation;
 pub mod shear;
