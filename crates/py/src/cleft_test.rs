@@ -20,7 +20,7 @@ use pyo3::types::{PyDict, PyList};
 
 use crate::convert::{self, FilmArrays, flatten, json_to_py, matrix, vector};
 use crate::errors;
-use crate::inflate::{LoadField, load_override, symmetry};
+use crate::inflate::{LoadField, load_override, relaxation, symmetry};
 use crate::observer::PyProgress;
 
 /// Plain data built while detached.
@@ -128,7 +128,7 @@ fn tendon_list<'py>(py: Python<'py>, forces: Vec<Vec<f64>>) -> PyResult<Bound<'p
 /// `_cleft.cleft_test(...)` → dict with `summary`, the arrays, `files`; see `cleft.cleft_test`
 /// for the arguments.
 #[pyfunction]
-#[pyo3(signature = (design, resolution, method, dp_bottom, gradient, gravity, start, pattern, raise_to, contact, top_fitting, out, progress))]
+#[pyo3(signature = (design, resolution, method, dp_bottom, gradient, gravity, start, pattern, raise_to, contact, top_fitting, relaxation, out, progress))]
 fn cleft_test<'py>(
     py: Python<'py>,
     design: &Bound<'py, PyAny>,
@@ -142,6 +142,7 @@ fn cleft_test<'py>(
     raise_to: Option<f64>,
     contact: bool,
     top_fitting: &str,
+    relaxation: &str,
     out: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -154,6 +155,7 @@ fn cleft_test<'py>(
         .map_err(|e| errors::mesh(py, "resolution", e))?;
     let mut cfg = CleftTestConfig::for_design(&d, res);
     cfg.method = self::method(py, method)?;
+    cfg.relax.algorithm = self::relaxation(py, "relaxation", relaxation)?;
     cfg.symmetry = symmetry(py, "start", start)?;
     if let Some(v) = load_override(py, "dp_bottom", LoadField::DpBottom, dp_bottom)? {
         cfg.dp_bottom = v;

@@ -4,12 +4,12 @@
 
 use std::path::{Path, PathBuf};
 
-use cleft_core::CoreError;
 use cleft_core::geometry::{Design, Resolution};
 use cleft_core::measure::{strain_energy, tendon_forces};
 use cleft_core::observer::{Frame, Observer, Observers};
 use cleft_core::procedure::inflate::{self as core_inflate, InflateConfig, Symmetry};
 use cleft_core::record_observer::{RecordObserver, RecordOptions};
+use cleft_core::{CoreError, Relaxation};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -46,6 +46,25 @@ pub(crate) fn symmetry(py: Python<'_>, field: &str, s: &str) -> PyResult<Symmetr
             ),
         )),
     }
+}
+
+/// `"kinetic-damping"` | `"fire"` (the core's [`Relaxation::name`]s) for the argument `field`.
+pub(crate) fn relaxation(py: Python<'_>, field: &str, s: &str) -> PyResult<Relaxation> {
+    Relaxation::from_name(s).ok_or_else(|| {
+        let names: Vec<String> = Relaxation::ALL
+            .iter()
+            .map(|r| format!("'{}'", r.name()))
+            .collect();
+        errors::input(
+            py,
+            Some(field),
+            None,
+            format!(
+                "'{s}' is not a relaxation algorithm; use {}",
+                names.join(" or ")
+            ),
+        )
+    })
 }
 
 /// Which field of the design's `[test_load]` an argument overrides.
@@ -173,7 +192,7 @@ fn run_detached(
 /// `_cleft.inflate(...)` → dict with `summary`, the arrays, `tendon_forces`, `files`; see
 /// `cleft.inflate` for the arguments.
 #[pyfunction]
-#[pyo3(signature = (design, resolution, symmetry, dp_bottom, gradient, gravity, hold, pattern, out, progress))]
+#[pyo3(signature = (design, resolution, symmetry, dp_bottom, gradient, gravity, hold, pattern, relaxation, out, progress))]
 fn inflate<'py>(
     py: Python<'py>,
     design: &Bound<'py, PyAny>,
@@ -184,6 +203,7 @@ fn inflate<'py>(
     gravity: Option<f64>,
     hold: i64,
     pattern: Option<&str>,
+    relaxation: &str,
     out: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -196,6 +216,7 @@ fn inflate<'py>(
         .map_err(|e| errors::mesh(py, "resolution", e))?;
     let sym = self::symmetry(py, "symmetry", symmetry)?;
     let mut cfg = InflateConfig::for_design(&d, res, sym);
+    cfg.relax.algorithm = self::relaxation(py, "relaxation", relaxation)?;
     if let Some(v) = load_override(py, "dp_bottom", LoadField::DpBottom, dp_bottom)? {
         cfg.dp_bottom = v;
     }

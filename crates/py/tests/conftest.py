@@ -44,3 +44,13 @@ def test48_cleft(tmp_path_factory):
     seen: list = []
     r = cleft.cleft_test(DESIGNS / "test-48.toml", resolution="12x2", out=out, progress=seen.append)
     return r, seen, out
+
+
+@pytest.fixture(scope="session")
+def test48_fire_cleft():
+    """The clefting test of ``test48_cleft`` with every quasi-static step relaxed by FIRE
+    (``relaxation="fire"``, the CLI's ``--relaxation fire``); used by test_relaxation.py and
+    test_cli_parity.py."""
+    import cleft
+
+    return cleft.cleft_test(DESIGNS / "test-48.toml", resolution="12x2", relaxation="fire")

@@ -128,3 +128,15 @@ def test_cleft_test_cli_and_python_give_identical_summaries(cli, test48_cleft):
     b = test48_cleft[0].summary
     assert_identical(a, b)
     assert b["converged"] and b["clefted"] == (b["CF6"] > 0.8)
+
+
+def test_cleft_test_with_fire_cli_and_python_give_identical_summaries(cli, test48_fire_cleft):
+    # `--relaxation fire` and `relaxation="fire"` run the same test (shared run: conftest.py)
+    design = ROOT / "data" / "designs" / "test-48.toml"
+    a = cli_summary(
+        cli, [str(design), "--resolution", "12x2", "--relaxation", "fire"], ROOT,
+        command="cleft-test",
+    )
+    b = test48_fire_cleft.summary
+    assert_identical(a, b)
+    assert b["relaxation"] == "fire" and b["converged"]

@@ -38,6 +38,7 @@ def inflate(
     gravity: Optional[float],
     hold: int,
     pattern: Optional[str],
+    relaxation: str,
     out: Optional[str],
     progress: _Progress,
 ) -> Dict[str, Any]:
@@ -57,6 +58,7 @@ def cleft_test(
     raise_to: Optional[float],
     contact: bool,
     top_fitting: str,
+    relaxation: str,
     out: Optional[str],
     progress: _Progress,
 ) -> Dict[str, Any]:

@@ -203,6 +203,7 @@ def inflate(
     symmetry: str = "sector",
     pattern: Optional[str] = None,
     hold: int = 0,
+    relaxation: str = "kinetic-damping",
     out: Optional[Union[str, Path]] = None,
     progress: Optional[Progress] = None,
 ) -> InflateResult:
@@ -216,7 +217,9 @@ def inflate(
     triangles across half a lobe, both even). ``dp_bottom`` (Pa), ``gradient`` (Pa/m),
     ``gravity`` (m/s²): override the design's ``[test_load]``. ``symmetry``: ``"sector"`` (half a
     lobe between mirror planes, replicated; hundreds of times cheaper) or ``"hull"``.
-    ``pattern``: one of the design's alternative lobe patterns. ``out``: a folder that receives
+    ``pattern``: one of the design's alternative lobe patterns. ``relaxation``: the relaxation
+    algorithm of every step, ``"kinetic-damping"`` (default) or ``"fire"``, like
+    ``--relaxation``. ``out``: a folder that receives
     ``inflate.mcap`` and ``inflate_*.vtu`` + ``inflate.pvd`` of the solved model and, for a
     sector run, ``hull.mcap`` + ``hull_*.vtu`` of the replicated hull. ``progress``: a callback,
     see the module docs.
@@ -235,6 +238,7 @@ def inflate(
         gravity,
         hold,
         pattern,
+        relaxation,
         None if out is None else str(out),
         progress,
     )
@@ -251,8 +255,8 @@ class CleftTestResult:
     """A constraint-shift clefting test (PROCEDURES.md §3).
 
     ``summary``: the keys of ``cleft cleft-test --json`` — ``design``, ``n_triangles``,
-    ``method``, ``V_sym_m3``, ``V_cleft_m3``, ``CF6`` (= (V_cleft/V_sym − 1)·100), ``clefted``
-    (CF6 > 0.8), ``lobes_ingested``, the strain energies and ``delta_strain_energy_J``,
+    ``method``, ``relaxation``, ``V_sym_m3``, ``V_cleft_m3``, ``CF6`` (= (V_cleft/V_sym − 1)·100),
+    ``clefted`` (CF6 > 0.8), ``lobes_ingested``, the strain energies and ``delta_strain_energy_J``,
     ``mean_pressure_pa``, ``delta_gas_potential_J``, ``delta_total_J``,
     ``delta_total_potential_J``, ``bottom_fitting_shift_m``, the tendon forces
     (``tendon_force_away_n``, ``…_max_n``, ``…_min_n``), ``height_m``, ``max_radius_m``,
@@ -321,6 +325,7 @@ def cleft_test(
     raise_to: Optional[float] = None,
     contact: bool = True,
     top_fitting: str = "held",
+    relaxation: str = "kinetic-damping",
     out: Optional[Union[str, Path]] = None,
     progress: Optional[Progress] = None,
 ) -> CleftTestResult:
@@ -335,8 +340,10 @@ def cleft_test(
     in the clefting steps (on by default, like ``--contact on``; off lets the hull pass through
     itself). ``top_fitting``: how the top fitting is held during the test, ``"held"`` (default,
     translations fixed) or ``"free-vertical"`` (as in the symmetric inflation), like
-    ``--top-fitting``. The end fittings' mass comes from the design's ``fittings.mass_kg``
-    (default 0). ``out``: a folder that receives
+    ``--top-fitting``. ``relaxation``: the algorithm of every quasi-static step (the symmetric
+    start, and the clefting steps with ``method="quasi-static"``), ``"kinetic-damping"``
+    (default) or ``"fire"``, like ``--relaxation``. The end fittings' mass comes from the
+    design's ``fittings.mass_kg`` (default 0). ``out``: a folder that receives
     ``cleft-test.mcap``, ``cleft-test_*.vtu`` + ``cleft-test.pvd``, the PNG figures and
     ``summary.json``. ``progress``: a callback, see the module docs.
 
@@ -357,6 +364,7 @@ def cleft_test(
         raise_to,
         contact,
         top_fitting,
+        relaxation,
         None if out is None else str(out),
         progress,
     )
