@@ -60,7 +60,10 @@ mod tests {
         let tris = [[0u32, 1, 2], [1, 3, 2]];
         let g = gaps_from_altitudes(5, &tris, &[1.0, 0.1], 0.2).unwrap();
         let want = [0.2, 0.02, 0.02, 0.02, 0.02];
-        assert!(g.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-15), "{g:?}");
+        assert!(
+            g.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-15),
+            "{g:?}"
+        );
     }
 
     #[test]
