@@ -91,7 +91,10 @@ fn sigterm_finalises_the_files_as_interrupted() {
     // step, finalises the MCAP file as incomplete and leaves no `.partial` file behind.
     let out = std::env::temp_dir().join(format!("cleft-cli-sigterm-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let nasa_b1 = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/designs/nasa-b1.toml");
+    let nasa_b1 = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/designs/nasa-b1.toml"
+    );
     let mut child = Command::new(env!("CARGO_BIN_EXE_cleft"))
         .args(["cleft-test", nasa_b1, "--resolution", "12x2", "--out"])
         .arg(&out)
@@ -105,7 +108,10 @@ fn sigterm_finalises_the_files_as_interrupted() {
     let t0 = std::time::Instant::now();
     while !first.is_file() {
         assert!(t0.elapsed().as_secs() < 300, "no frame written");
-        assert!(child.try_wait().unwrap().is_none(), "ended before any frame");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "ended before any frame"
+        );
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
     let killed = Command::new("kill")
