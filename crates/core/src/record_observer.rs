@@ -47,6 +47,10 @@ pub struct RecordObserver {
     state: Vec<u8>,
     bar_force: Vec<f64>,
     sigma1: Vec<f64>,
+    /// Out-of-balance force per node, `f_ext − f_int + reaction` (N): zero at equilibrium
+    /// except on nodes tied to a rigid fitting (they carry their share of the fitting's
+    /// balance); where a relaxation stalls, this shows where (VTU point field `out_of_balance`).
+    out_of_balance: Vec<[f64; 3]>,
     error: Option<String>,
     step_name: String,
     stop: Option<Box<dyn FnMut() -> bool>>,
@@ -102,6 +106,7 @@ impl RecordObserver {
             state: vec![0; model.n_triangles()],
             bar_force: vec![0.0; model.n_bars()],
             sigma1: vec![0.0; model.n_triangles()],
+            out_of_balance: vec![[0.0; 3]; model.n_nodes()],
             error: None,
             step_name: String::new(),
             stop: None,
@@ -212,11 +217,16 @@ impl Observer for RecordObserver {
                 Field::u8("state", &self.state),
             ];
             let bars = [Field::scalar("axial_force", &self.bar_force)];
+            let fl = f.fields;
+            for (i, o) in self.out_of_balance.iter_mut().enumerate() {
+                *o = [0, 1, 2].map(|d| fl.f_ext[i][d] - fl.f_int[i][d] + fl.reaction[i][d]);
+            }
+            let points = [Field::triple("out_of_balance", &self.out_of_balance)];
             if let Err(e) = v.write_frame(
                 f.time,
                 step,
                 &f.state.x,
-                &[],
+                &points,
                 &film,
                 if self.bar_force.is_empty() {
                     &[]

@@ -325,6 +325,26 @@ def test_cleft_test_progress_and_files(test48_cleft):
     assert any(p.suffix == ".png" for p in r.files)
 
 
+def test_cleft_test_vtu_shows_the_out_of_balance_force(test48_cleft):
+    """The VTU frames carry `out_of_balance` = f_ext − f_int + reaction per node (N). At the
+    converged end of the test it is far below the pressure load of a node (mean pressure ×
+    film area per node) on most nodes (nodes tied to a fitting carry the fitting's share)."""
+    import meshio
+
+    r, _, out = test48_cleft
+    frames = sorted(out.glob("cleft-test_*.vtu"))
+    assert len(frames) >= 1
+    m = meshio.read(frames[-1])
+    oob = np.asarray(m.point_data["out_of_balance"])
+    assert oob.shape == (len(m.points), 3)
+    x = m.points
+    t = next(c.data for c in m.cells if c.type == "triangle")
+    area = 0.5 * np.linalg.norm(np.cross(x[t[:, 1]] - x[t[:, 0]], x[t[:, 2]] - x[t[:, 0]]), axis=1).sum()
+    nodal_load = r.summary["mean_pressure_pa"] * area / len(x)
+    assert r.summary["converged"]
+    assert np.median(np.linalg.norm(oob, axis=1)) < 1e-4 * nodal_load
+
+
 @pytest.mark.parametrize(
     "kwargs, field",
     [
