@@ -12,8 +12,8 @@ use crate::ContactError;
 /// from every triangle it does not share (those lie outside its star), so with
 /// `fraction < ½` no pair of the flat film is within its gap, however the triangle sizes vary
 /// over the mesh; 0.2 (the clefting test's default) leaves room for the in-plane distortion of
-/// wrinkled elements. A vertex keeps its own gap from the faces (an edge–edge pair the
-/// smallest of its four nodes'), hence at most `fraction` times the altitude round it.
+/// wrinkled elements. A pair keeps the smallest gap of its nodes, hence at most `fraction`
+/// times the altitude round its vertex.
 pub fn gaps_from_altitudes(
     n_nodes: usize,
     triangles: &[[u32; 3]],

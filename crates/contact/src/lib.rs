@@ -22,7 +22,7 @@
 //! # Ok::<(), cleft_contact::ContactError>(())
 //! ```
 //! - A gap per node: [`SelfContact::set_node_gaps`], e.g. from [`gaps_from_altitudes`]
-//!   (a fraction of the altitudes round each node; a vertex keeps its own gap from the faces).
+//!   (a fraction of the altitudes round each node; a pair keeps the smallest gap of its nodes).
 //! - Contact off for a step = don't call `compute`.
 //! - Masks: [`SelfContact::set_triangle_active`] (per triangle), [`SelfContact::set_node_excluded`]
 //!   (per node); both trigger a new broad phase.

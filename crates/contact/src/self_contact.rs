@@ -342,8 +342,7 @@ pub struct SelfContact {
     /// The largest pair gap (m): what the broad phase, the margins and the narrow phase's
     /// skip tests are sized for (a pair's own gap is never larger).
     gap: f64,
-    /// Gap of each node (m): a vertex keeps its own from the faces, an edge–edge pair the
-    /// smaller of its edges'
+    /// Gap of each node (m); a pair keeps the smallest gap of its nodes
     /// ([`set_node_gaps`](SelfContact::set_node_gaps)). All `gap` unless set.
     node_gap: Vec<f64>,
     /// Gap of each edge, the smaller of its two nodes' (m): what its bend weight is
@@ -600,11 +599,10 @@ impl SelfContact {
         &self.node_gap
     }
 
-    /// Gives every node its own gap (m, positive and finite): a vertex is kept its **own**
-    /// gap away from the faces of the film, an edge–edge pair the smaller gap of its two
-    /// edges (an edge's gap: the smaller of its nodes'), against which an edge's bend weight
-    /// is measured too. The candidate list is rebuilt at the next step; the margins restart
-    /// from `margin_factor ·` the largest gap.
+    /// Gives every node its own gap (m, positive and finite): a pair then keeps its surfaces
+    /// the **smallest** gap of its (three or four) nodes apart, and an edge's bend weight is
+    /// measured against the smaller gap of its two nodes. The candidate list is rebuilt at
+    /// the next step; the margins restart from `margin_factor ·` the largest gap.
     ///
     /// Why per node: a single gap must be below about half the smallest triangle altitude
     /// of the whole mesh (else flat film touches itself across one element), so a few
@@ -612,17 +610,14 @@ impl SelfContact {
     /// a hull of 20 cm triangles — a gap a relaxation's per-iteration motion, or the pressure
     /// pressing two layers together against the mass-scaled penalty, gets through. With
     /// `g_i = f · (smallest altitude of the triangles at node i)` ([`gaps_from_altitudes`])
-    /// every vertex's gap is below `f` times the altitude of its own triangles, and in a flat
-    /// film a vertex is at least that altitude away from every triangle it does not share
-    /// (those lie outside its star), so the flat-film condition holds pair by pair while the
-    /// gap grows with the mesh.
+    /// every pair's gap is below `f` times the altitude of the triangles round its vertex,
+    /// so the flat-film condition holds pair by pair while the gap grows with the mesh.
     ///
-    /// The vertex's own gap, not one that depends on the triangle: a vertex sliding over the
-    /// film keeps the same gap from triangle to triangle, so the hand-over between faces,
-    /// edges and nodes stays continuous (as with one gap; a gap taken as the smallest of the
-    /// four nodes' would jump by `g₁ − g₂` where neighbouring triangles differ, a force jump
-    /// `k(g₁ − g₂)` a relaxation cannot settle on), and every candidate of a vertex is judged
-    /// against the same gap in the feature-ownership test (module docs).
+    /// The smallest of the nodes' gaps, not a blend: the same pair gap wherever a vertex
+    /// lands on the patch of triangles round a node whose own gap is the smallest (the common
+    /// case on a graded mesh: the vertex's own gap), so the hand-over between features stays
+    /// continuous there; where two neighbouring triangles' gaps differ, the energy jumps by
+    /// `½k(g₁ − g₂)²` at most as a vertex passes from one to the other.
     pub fn set_node_gaps(&mut self, gaps: &[f64]) -> Result<(), ContactError> {
         if gaps.len() != self.n_nodes {
             return Err(ContactError::LengthMismatch {
@@ -1856,11 +1851,14 @@ fn edge_rise_weight(
     (r2, w)
 }
 
-/// The gap of the vertex–triangle pair (`v`, `tri`): the vertex's own
-/// ([`SelfContact::set_node_gaps`] says why not the triangle's).
+/// The gap of the vertex–triangle pair (`v`, `tri`): the smallest of its four nodes'
+/// ([`SelfContact::set_node_gaps`]).
 #[inline]
-fn vt_gap(node_gap: &[f64], v: u32, _tri: &[u32; 3]) -> f64 {
+fn vt_gap(node_gap: &[f64], v: u32, tri: &[u32; 3]) -> f64 {
     node_gap[v as usize]
+        .min(node_gap[tri[0] as usize])
+        .min(node_gap[tri[1] as usize])
+        .min(node_gap[tri[2] as usize])
 }
 
 /// Resizes `buf` to `n` and fills entry `i` with `f(i)` in parallel (no allocation once the
@@ -1961,7 +1959,7 @@ fn vertex_group(
 ) {
     let v = cands[group[0].0 as usize].v;
     let p = x(v);
-    // The gap of a pair: the vertex's own (`SelfContact::set_node_gaps`).
+    // The gap of a pair: the smallest of its four nodes' (`SelfContact::set_node_gaps`).
     let pair_gap = |tri: &[u32; 3]| vt_gap(node_gap, v, tri);
     cls.clear();
     for &(gi, d0) in group {

@@ -386,7 +386,7 @@ fn node_gaps_hold_a_pressed_sheet_that_a_gap_set_by_one_small_triangle_lets_thro
     // intersecting pairs): one gap for the whole mesh is set by its smallest triangle, here
     // 1 mm; the mass-scaled penalty k = 0.05·m cannot hold 60 Pa on 0.125 m cells within 2 mm,
     // so the pressed sheet goes through the lower one. With a gap per node (0.2 × the
-    // altitudes round it; a vertex keeps its own: 17.7 mm for the upper sheet's) it rests on it.
+    // altitudes round it: ≈ 14 mm between the two sheets) it rests on it.
     let (uni, _, low_uni) = pressed_with_sliver(GapRule::Uniform);
     let (per, r_per, low_per) = pressed_with_sliver(GapRule::PerNode);
     let n_uni = intersections(&uni);
@@ -402,17 +402,13 @@ fn node_gaps_hold_a_pressed_sheet_that_a_gap_set_by_one_small_triangle_lets_thro
     assert_eq!(n_per, 0, "node gaps: lowest z {low_per}");
     let c = r_per.contact.unwrap();
     let gaps = per.contact.as_ref().unwrap().contact().node_gaps().to_vec();
-    // Node gaps: 0.2 × the smallest reference altitude h/√2 of the right triangles at the
-    // node (the upper sheet's reference cells are 0.125/1.005: it is prestretched).
-    let (g_lower, g_upper) = (0.2 * 0.1 / 2f64.sqrt(), 0.2 * 0.125 / 1.005 / 2f64.sqrt());
-    let upper_corner = 14 * 14;
+    // The pair gap between the sheets: the smaller, the lower sheet's 0.2·0.1/√2.
+    let g_pair = 0.2 * 0.1 / 2f64.sqrt();
     assert!(
-        (gaps[0] - g_lower).abs() < 1e-12 && (gaps[upper_corner] - g_upper).abs() < 1e-12,
-        "corner node gaps {} {}",
-        gaps[0],
-        gaps[upper_corner]
+        (gaps[0] - g_pair).abs() < 1e-12,
+        "corner node gap {}",
+        gaps[0]
     );
-    // The upper sheet's vertices rest on the lower sheet within their gap.
-    assert!(low_per > 0.0 && low_per < g_upper, "lowest z {low_per}");
-    assert!(c.max_penetration < g_upper, "{c:?}");
+    assert!(low_per > 0.0 && low_per < g_pair, "lowest z {low_per}");
+    assert!(c.max_penetration < g_pair, "{c:?}");
 }

@@ -117,8 +117,8 @@ pub struct CleftTestConfig {
     /// How the top fitting is held during the test; default [`TopFitting::Held`].
     pub top_fitting: TopFitting,
     /// Contact gap of each node as a fraction of the smallest reference altitude of its film
-    /// triangles (`Simulation::enable_contact_by_altitude`; a vertex keeps its own gap from
-    /// the faces). 0.2: the contact model needs the gap below about half the altitude (else
+    /// triangles (`Simulation::enable_contact_by_altitude`; a pair keeps the smallest gap of
+    /// its nodes). 0.2: the contact model needs the gap below about half the altitude (else
     /// flat film touches itself across one element), with a margin for the in-plane
     /// distortion of wrinkled elements. Per node, not one gap for the hull: the slivers at the
     /// fittings (7 mm altitude at thesis resolution) would set 1.4 mm for 20 cm triangles,
