@@ -618,6 +618,9 @@ impl SelfContact {
     /// case on a graded mesh: the vertex's own gap), so the hand-over between features stays
     /// continuous there; where two neighbouring triangles' gaps differ, the energy jumps by
     /// `½k(g₁ − g₂)²` at most as a vertex passes from one to the other.
+    /// (Tried: the vertex's own gap for its vertex–triangle pairs, continuous everywhere; on
+    /// the nasa-b1 thesis clefting test it stalled just the same and ended with 8
+    /// intersecting pairs at the top fitting where this rule had none.)
     pub fn set_node_gaps(&mut self, gaps: &[f64]) -> Result<(), ContactError> {
         if gaps.len() != self.n_nodes {
             return Err(ContactError::LengthMismatch {
