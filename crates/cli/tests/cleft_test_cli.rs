@@ -75,14 +75,22 @@ fn cleft_test_json_and_output_folder() {
     assert_eq!(summary["CF6"], j["CF6"]);
 }
 
-#[test]
-fn bad_resolution_exits_2_naming_the_flag() {
+/// Runs `cleft cleft-test test-48 FLAG VALUE`, checks that it exits 2 naming the flag, and
+/// returns its stderr.
+fn bad_flag(flag: &str, value: &str) -> String {
     let o = Command::new(env!("CARGO_BIN_EXE_cleft"))
-        .args(["cleft-test", &design(), "--resolution", "3x3"])
+        .args(["cleft-test", &design(), flag, value])
         .output()
         .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--resolution"));
+    let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains(flag), "{stderr}");
+    stderr
+}
+
+#[test]
+fn bad_resolution_exits_2_naming_the_flag() {
+    bad_flag("--resolution", "3x3");
 }
 
 #[test]
@@ -168,13 +176,7 @@ fn fire_relaxation_runs_the_test_and_is_reported() {
 
 #[test]
 fn bad_relaxation_exits_2_naming_the_flag() {
-    let o = Command::new(env!("CARGO_BIN_EXE_cleft"))
-        .args(["cleft-test", &design(), "--relaxation", "foo"])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(stderr.contains("--relaxation"), "{stderr}");
+    let stderr = bad_flag("--relaxation", "foo");
     assert!(
         stderr.contains("kinetic-damping") && stderr.contains("fire"),
         "{stderr}"
