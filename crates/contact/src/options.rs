@@ -88,6 +88,21 @@ pub struct ContactOptions {
     pub vertex_triangle: bool,
     /// Edge–edge pairs on; default true.
     pub edge_edge: bool,
+    /// How far apart in the mesh two nodes of a pair must be (default 1): 1 leaves out only
+    /// pairs sharing a node; 2 also pairs with nodes joined by an edge; 3 also pairs with
+    /// nodes that have a common neighbour. At most 3.
+    ///
+    /// Why more than 1 for a wrinkling film: a tension-field film shortens across its
+    /// wrinkles at no cost, so a wrinkled or slack region can gather to a fraction of its
+    /// reference spacing (the nasa-b1 clefting test gathers 20 cm hoop spacings to 2.5 cm
+    /// where lobes are drawn into the cleft: the excess film of real wrinkles is not in the
+    /// model). A gap sized from the reference altitudes then reaches triangles a ring or two
+    /// away, and contact pushes the node's own neighbourhood apart: a compression stiffness
+    /// the wrinkling model does not have, switching on and off as the gathered film shifts.
+    /// Leaving out the near rings keeps contact to film brought together by folding. What it
+    /// gives up: within `rings − 1` elements of a crease the two layers of a fold are not kept
+    /// apart (further out they are; `contact::intersections` still reports any crossing).
+    pub exclusion_rings: u8,
 }
 
 impl Default for ContactOptions {
@@ -101,6 +116,7 @@ impl Default for ContactOptions {
             bvh_rebuild_every: 64,
             vertex_triangle: true,
             edge_edge: true,
+            exclusion_rings: 1,
         }
     }
 }
@@ -145,6 +161,13 @@ impl ContactOptions {
                 "bvh_rebuild_ratio",
                 self.bvh_rebuild_ratio,
                 "a ratio ≥ 1, e.g. 1.5",
+            );
+        }
+        if !(1..=3).contains(&self.exclusion_rings) {
+            return bad(
+                "exclusion_rings",
+                self.exclusion_rings as f64,
+                "1 (pairs sharing a node), 2 (also neighbours) or 3 (also common neighbours)",
             );
         }
         if self.bvh_rebuild_every == 0 {

@@ -401,6 +401,10 @@ pub struct SelfContact {
     cls_chunks: Vec<Vec<Cls>>,
     /// Per-edge: its second face runs through it in the same direction as the first.
     edge_flip: Vec<bool>,
+    /// Each node's neighbours (joined by an edge), sorted: `nbr[nbr_start[i]..nbr_start[i+1]]`
+    /// ([`ContactOptions::exclusion_rings`]).
+    nbr_start: Vec<u32>,
+    nbr: Vec<u32>,
     /// Unit normals of the triangles and bend weights of the edges at the current step
     /// (filled only when there are edge–edge candidates).
     tri_normal: Vec<Vector>,
@@ -506,6 +510,7 @@ impl SelfContact {
                 dir(ts[0]) == dir(ts[1])
             })
             .collect();
+        let (nbr_start, nbr) = neighbours(n_nodes, &edges);
         let tri_active = vec![true; triangles.len()];
         let node_excluded = vec![false; n_nodes];
         let m = masks(
@@ -554,6 +559,8 @@ impl SelfContact {
             ee_act_chunks: Vec::new(),
             cls_chunks: Vec::new(),
             edge_flip,
+            nbr_start,
+            nbr,
             tri_normal: Vec::new(),
             edge_rise2: Vec::new(),
             edge_bend: Vec::new(),
@@ -1001,6 +1008,11 @@ impl SelfContact {
         }
         self.ee_new.clear();
         let fat = Vector::splat(r);
+        let excl = Exclusion {
+            start: &self.nbr_start,
+            nbr: &self.nbr,
+            rings: self.opts.exclusion_rings,
+        };
         let xr = &self.x_ref;
         let x = |i: u32| Vector::from_array(xr[i as usize]);
         let edges = &self.edges;
@@ -1014,7 +1026,7 @@ impl SelfContact {
             for &leaf in &self.hits {
                 let b = self.eligible_edges[leaf as usize];
                 let f = edges[b as usize];
-                if f[0] == e[0] || f[0] == e[1] || f[1] == e[0] || f[1] == e[1] {
+                if excl.ee(e, f) {
                     continue;
                 }
                 let (q0, q1) = (x(f[0]), x(f[1]));
@@ -1254,6 +1266,11 @@ impl SelfContact {
             let tri_active = &self.tri_active;
             let node_gap = &self.node_gap;
             let margin = self.margin;
+            let excl = Exclusion {
+                start: &self.nbr_start,
+                nbr: &self.nbr,
+                rings: self.opts.exclusion_rings,
+            };
             let old = &self.vt_old_chunks[..old_n.min(nchunks)];
             for_each_split!(
                 small,
@@ -1275,11 +1292,11 @@ impl SelfContact {
                         for t in bvh.intersect_aabb(&q) {
                             n_hits += 1;
                             let tri = tris[t as usize];
-                            if !tri_active[t as usize] || tri.contains(&v) {
+                            if !tri_active[t as usize] || excl.vt(v, &tri) {
                                 continue;
                             }
                             // The pair's own radius: its gap (≤ the largest, `r`'s) + 2·margin.
-                            let rp = vt_gap(node_gap, v, &tri) + 2.0 * margin;
+                            let rp = vt_gap_bound(node_gap, v, &tri) + 2.0 * margin;
                             let [a, b, c] = tri.map(|i| Vector::from_array(positions[i as usize]));
                             if point_triangle_lower_bound(p, a, b, c) >= rp {
                                 continue;
@@ -1376,6 +1393,11 @@ impl SelfContact {
             let edge_gap = &self.edge_gap;
             // The pair's own radius: `r` less what its gap is below the largest.
             let slack = self.gap;
+            let excl = Exclusion {
+                start: &self.nbr_start,
+                nbr: &self.nbr,
+                rings: self.opts.exclusion_rings,
+            };
             for_each_split!(
                 small,
                 elist
@@ -1402,7 +1424,7 @@ impl SelfContact {
                                 continue;
                             }
                             let f = edges[eb as usize];
-                            if f[0] == e[0] || f[0] == e[1] || f[1] == e[0] || f[1] == e[1] {
+                            if excl.ee(e, f) {
                                 continue;
                             }
                             let (q0, q1) = (
@@ -1458,7 +1480,7 @@ impl SelfContact {
                 for (i, c) in cands.iter_mut().enumerate() {
                     let p = x(c.v);
                     let tri = tris[c.t as usize];
-                    let g = vt_gap(node_gap, c.v, &tri);
+                    let g = vt_gap_bound(node_gap, c.v, &tri);
                     let [a, b, cc] = tri.map(x);
                     let clearance = if point_triangle_lower_bound(p, a, b, cc) < g + r_in {
                         (p - point_triangle(p, a, b, cc).closest).length() - g
@@ -1795,6 +1817,46 @@ impl SelfContact {
         }
     }
 
+    /// Adds to `rows` (one entry per node) a bound of each node's Gershgorin row sum of the
+    /// penalty stiffness of the pairs that carried force at the last
+    /// [`compute`](Self::compute): for fictitious masses that include contact (dynamic
+    /// relaxation sizes each node's mass from its row sum; a node pressed by many pairs, e.g.
+    /// under a gathered layer, would otherwise oscillate at the stability limit).
+    ///
+    /// A pair of stiffness `k` and weights `w` (`f_j = w_j k (g − d) u`) has the stiffness
+    /// `k w wᵀ ⊗ u uᵀ`; node `i`'s largest row sum is `k |w_i| Σ_j |w_j| ‖u‖∞‖u‖₁`, which is
+    /// `|f_i| Σ_j |f_j| / (2E) · ‖u‖∞‖u‖₁` with `E = ½ k (g − d)²` the pair's energy. The
+    /// edge–edge weight-gradient terms are counted by their share of the forces in the same way.
+    pub fn add_stiffness_rows(&self, rows: &mut [f64]) {
+        let norm = |f: &P| (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+        let mut add = |nodes: &[u32], f: &[P], energy: f64| {
+            if !(energy > 0.0) {
+                return;
+            }
+            let total: f64 = f.iter().map(norm).sum();
+            for (&a, fi) in nodes.iter().zip(f) {
+                let n = norm(fi);
+                if n > 0.0 {
+                    let inf = fi.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                    let one: f64 = fi.iter().map(|x| x.abs()).sum();
+                    rows[a as usize] += total * inf * one / (n * 2.0 * energy);
+                }
+            }
+        };
+        for chunk in &self.act_chunks[..self.vt_nchunks.min(self.act_chunks.len())] {
+            for a in chunk {
+                add(&a.nodes, &a.f, a.energy);
+            }
+        }
+        let nee = self.ee.len().div_ceil(CHUNK).min(self.ee_act_chunks.len());
+        for chunk in &self.ee_act_chunks[..nee] {
+            for a in chunk {
+                let n = a.n as usize;
+                add(&a.nodes[..n], &a.f[..n], a.energy);
+            }
+        }
+    }
+
     /// Number of candidate pairs in the current Verlet list (both kinds).
     fn candidate_count(&self) -> usize {
         self.vt_chunks[..self.vt_nchunks]
@@ -1854,14 +1916,130 @@ fn edge_rise_weight(
     (r2, w)
 }
 
-/// The gap of the vertex–triangle pair (`v`, `tri`): the smallest of its four nodes'
-/// ([`SelfContact::set_node_gaps`]).
+/// Node adjacency in CSR form from the unique edges: neighbours of node `i` sorted in
+/// `nbr[start[i]..start[i + 1]]`.
+fn neighbours(n_nodes: usize, edges: &[[u32; 2]]) -> (Vec<u32>, Vec<u32>) {
+    let mut count = vec![0u32; n_nodes + 1];
+    for e in edges {
+        count[e[0] as usize + 1] += 1;
+        count[e[1] as usize + 1] += 1;
+    }
+    for i in 0..n_nodes {
+        count[i + 1] += count[i];
+    }
+    let mut fill = count.clone();
+    let mut nbr = vec![0u32; 2 * edges.len()];
+    for e in edges {
+        for (a, b) in [(e[0], e[1]), (e[1], e[0])] {
+            nbr[fill[a as usize] as usize] = b;
+            fill[a as usize] += 1;
+        }
+    }
+    for i in 0..n_nodes {
+        nbr[count[i] as usize..count[i + 1] as usize].sort_unstable();
+    }
+    (count, nbr)
+}
+
+/// Which pairs are left out for topology ([`ContactOptions::exclusion_rings`]): those
+/// sharing a node, and with 2 or 3 rings those with nodes joined by an edge or by a common
+/// neighbour.
+#[derive(Clone, Copy)]
+struct Exclusion<'a> {
+    start: &'a [u32],
+    nbr: &'a [u32],
+    rings: u8,
+}
+
+impl Exclusion<'_> {
+    fn of(&self, a: u32) -> &[u32] {
+        &self.nbr[self.start[a as usize] as usize..self.start[a as usize + 1] as usize]
+    }
+
+    /// Nodes `a` and `b` are fewer than `rings` edges apart.
+    #[inline]
+    fn near(&self, a: u32, b: u32) -> bool {
+        if a == b {
+            return true;
+        }
+        if self.rings < 2 {
+            return false;
+        }
+        let (na, nb) = (self.of(a), self.of(b));
+        if na.binary_search(&b).is_ok() {
+            return true;
+        }
+        if self.rings < 3 {
+            return false;
+        }
+        // a common neighbour: merge of two sorted lists
+        let (mut i, mut j) = (0, 0);
+        while i < na.len() && j < nb.len() {
+            match na[i].cmp(&nb[j]) {
+                std::cmp::Ordering::Less => i += 1,
+                std::cmp::Ordering::Greater => j += 1,
+                std::cmp::Ordering::Equal => return true,
+            }
+        }
+        false
+    }
+
+    /// The vertex–triangle pair (`v`, `tri`) is left out.
+    #[inline]
+    fn vt(&self, v: u32, tri: &[u32; 3]) -> bool {
+        tri.iter().any(|&n| self.near(v, n))
+    }
+
+    /// The edge–edge pair (`e`, `f`) is left out.
+    #[inline]
+    fn ee(&self, e: [u32; 2], f: [u32; 2]) -> bool {
+        e.iter().any(|&a| f.iter().any(|&b| self.near(a, b)))
+    }
+}
+
+/// Gap and stiffness of the vertex–triangle pair (`v`, `tri`) whose closest point has the
+/// barycentric weights `bary`: `g = min(g_v, Σ bᵢ gᵢ)` and `k = min(k_v, 1/Σ (bᵢ/kᵢ))`.
+///
+/// Why interpolated at the closest point and not one value per pair (the smallest of the four
+/// nodes', as before): as a vertex slides from one triangle onto its neighbour, or its
+/// closest point passes from a face to the edge or node it shares, the feature reporting the
+/// contact changes, and per-triangle values jumped there (by `k·Δg` in force). On nasa-b1's
+/// clefting test such jumps at the graded mesh round the bottom fitting kept a folded vertex
+/// flipping between two forces of ±2 N while it moved micrometres, and the relaxation
+/// stalled. Interpolated over the closest feature, both are continuous across every edge and
+/// node (a shared feature has the same weights from either triangle).
+///
+/// The gap stays at most the vertex's own (`g_v`, a fraction of the altitudes round it), so
+/// a flat film is out of contact with itself pair by pair; near small triangles it is the
+/// small gap of their nodes. The weighted harmonic mean of the stiffness keeps every node's
+/// share stable: a triangle node receives `bᵢ²·k ≤ bᵢ·kᵢ ≤ kᵢ`, the vertex `k ≤ k_v`.
+///
+/// The force is `k (g − d)` along the separating direction; the energy reported is
+/// `½ k (g − d)²`. Where `g` and `k` vary along the surface that force is not the energy's
+/// whole gradient (the tangential terms `½(g−d)²∇k + k(g−d)∇g` are left out: a frictionless
+/// contact pushes along the normal); with one gap and one stiffness it is exact.
 #[inline]
-fn vt_gap(node_gap: &[f64], v: u32, tri: &[u32; 3]) -> f64 {
-    node_gap[v as usize]
-        .min(node_gap[tri[0] as usize])
-        .min(node_gap[tri[1] as usize])
-        .min(node_gap[tri[2] as usize])
+fn vt_law(node_gap: &[f64], node_k: &[f64], v: u32, tri: &[u32; 3], bary: &[f64; 3]) -> (f64, f64) {
+    let mut g = 0.0;
+    let mut h = 0.0;
+    for i in 0..3 {
+        g += bary[i] * node_gap[tri[i] as usize];
+        h += bary[i] / node_k[tri[i] as usize];
+    }
+    let kt = if h > 0.0 { 1.0 / h } else { f64::INFINITY };
+    (node_gap[v as usize].min(g), node_k[v as usize].min(kt))
+}
+
+/// An upper bound of the gap of the vertex–triangle pair (`v`, `tri`) wherever its closest
+/// point lies ([`vt_law`]): `min(g_v, max gᵢ)`. What the candidate lists and their skip
+/// tests are sized with.
+#[inline]
+fn vt_gap_bound(node_gap: &[f64], v: u32, tri: &[u32; 3]) -> f64 {
+    node_gap[v as usize].min(
+        node_gap[tri[0] as usize]
+            .max(node_gap[tri[1] as usize])
+            .max(node_gap[tri[2] as usize]),
+    )
 }
 
 /// Resizes `buf` to `n` and fills entry `i` with `f(i)` in parallel (no allocation once the
@@ -1962,8 +2140,8 @@ fn vertex_group(
 ) {
     let v = cands[group[0].0 as usize].v;
     let p = x(v);
-    // The gap of a pair: the smallest of its four nodes' (`SelfContact::set_node_gaps`).
-    let pair_gap = |tri: &[u32; 3]| vt_gap(node_gap, v, tri);
+    // Gap and stiffness of a pair at its closest point ([`vt_law`]).
+    let law = |tri: &[u32; 3], bary: &[f64; 3]| vt_law(node_gap, node_k, v, tri, bary);
     cls.clear();
     for &(gi, d0) in group {
         let c = &mut cands[gi as usize];
@@ -1987,7 +2165,7 @@ fn vertex_group(
         // the pair comes closer (it cannot cross the face without coming within the gap
         // first). Such a triangle has no say in ownership either: every feature it contains
         // is at least as far, so none of them carries a force.
-        let feature = if dist >= pair_gap(&tri) {
+        let feature = if dist >= law(&tri, &pt.bary).0 {
             c.side = 0;
             Feature::Far
         } else {
@@ -2037,14 +2215,10 @@ fn vertex_group(
                 (dist, sep / dist)
             }
         };
-        let gap = pair_gap(&tri);
+        let (gap, k) = law(&tri, &pt.bary);
         if d >= gap || u == Vector::ZERO {
             continue;
         }
-        let k = node_k[v as usize]
-            .min(node_k[tri[0] as usize])
-            .min(node_k[tri[1] as usize])
-            .min(node_k[tri[2] as usize]);
         let pen = gap - d;
         let f = u * (k * pen);
         let w = [1.0, -pt.bary[0], -pt.bary[1], -pt.bary[2]];

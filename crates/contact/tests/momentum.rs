@@ -214,3 +214,53 @@ fn single_pair_force_matches_hand_computation() {
         f[3]
     );
 }
+
+#[test]
+fn stiffness_rows_of_a_single_pair_match_hand_computation() {
+    // The pair of `single_pair_force_matches_hand_computation`: weights w = (1, −½, −¼, −¼)
+    // along u = z, stiffness k. Its stiffness k w wᵀ ⊗ u uᵀ has row sums k |w_i| Σ|w_j| with
+    // Σ|w_j| = 2: 2k on the vertex, k, ½k, ½k on the triangle's nodes.
+    let gap = 0.01;
+    let k = 1000.0;
+    let pos = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.25, 0.25, 0.3 * gap],
+        [0.25, 0.35, 0.5],
+        [0.35, 0.25, 0.5],
+    ];
+    let tris = [[0, 1, 2], [3, 4, 5]];
+    let mut c = SelfContact::new(6, &tris, gap, constant(k)).unwrap();
+    let mut f = vec![[0.0; 3]; 6];
+    c.compute(&pos, &mut f).unwrap();
+    let mut rows = vec![1.0; 6];
+    c.add_stiffness_rows(&mut rows);
+    let want = [
+        1.0 + k,
+        1.0 + 0.5 * k,
+        1.0 + 0.5 * k,
+        1.0 + 2.0 * k,
+        1.0,
+        1.0,
+    ];
+    for (i, (r, w)) in rows.iter().zip(want).enumerate() {
+        assert!((r - w).abs() < 1e-9 * w, "node {i}: {r} vs {w}");
+    }
+    // The scene rotated by 45° about x: u = (0, −1, 1)/√2, ‖u‖∞‖u‖₁ = 1 again, same rows.
+    let (cth, sth) = (
+        std::f64::consts::FRAC_1_SQRT_2,
+        std::f64::consts::FRAC_1_SQRT_2,
+    );
+    let rot: Vec<[f64; 3]> = pos
+        .iter()
+        .map(|p| [p[0], cth * p[1] - sth * p[2], sth * p[1] + cth * p[2]])
+        .collect();
+    let mut c = SelfContact::new(6, &tris, gap, constant(k)).unwrap();
+    c.compute(&rot, &mut f).unwrap();
+    let mut rows = vec![1.0; 6];
+    c.add_stiffness_rows(&mut rows);
+    for (i, (r, w)) in rows.iter().zip(want).enumerate() {
+        assert!((r - w).abs() < 1e-9 * w, "rotated, node {i}: {r} vs {w}");
+    }
+}

@@ -655,9 +655,16 @@ pub fn cleft_from_symmetric(
     let mut converged = steps.iter().all(|s| s.converged);
     let mut seed_lateral = 0.0;
     if cfg.contact {
+        // Pairs less than three edges apart left out: the wrinkled hull gathers in-plane to
+        // an eighth of its reference spacing where lobes are drawn into the cleft, and a gap
+        // sized from the reference altitudes would push that neighbourhood apart
+        // (`ContactOptions::exclusion_rings`).
         sim.enable_contact_by_altitude(
             cfg.contact_gap_fraction,
-            crate::contact::ContactOptions::default(),
+            crate::contact::ContactOptions {
+                exclusion_rings: 3,
+                ..Default::default()
+            },
         )?;
     }
 

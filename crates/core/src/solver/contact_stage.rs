@@ -14,7 +14,9 @@
 //!   so contact cannot make a residual look small.
 //! - **Stiffness.** The default `Stiffness::MassScaled` rule `k = factor·m/Δt²` gets the masses
 //!   the method integrates with: the fictitious relaxation masses with `Δt = 1` in a
-//!   quasi-static step (refreshed whenever the relaxation recomputes them), the (scaled)
+//!   quasi-static step (those at the start of each increment, kept through it: the penalty is
+//!   part of the potential being minimised; later masses include the pairs' stiffness and are
+//!   kept above a floor, `relax.rs`), the (scaled)
 //!   physical masses and the explicit `Δt` in an explicit step. Nodes without mass (tied to a
 //!   rigid body, fully constrained) are given the largest mass of the model, so they never
 //!   limit the stiffness of a pair (`k` takes the smallest nodal value).
@@ -171,6 +173,25 @@ impl ContactStage {
         self.contact
             .set_nodal_masses(&self.masses, dt)
             .map_err(core_error)
+    }
+
+    /// Adds the contact stiffness of the pairs active at the last evaluation to the
+    /// Gershgorin row sums `rows` (`SelfContact::add_stiffness_rows`; nothing when off).
+    pub(crate) fn add_stiffness_rows(&self, rows: &mut [f64]) {
+        if self.on {
+            self.contact.add_stiffness_rows(rows);
+        }
+    }
+
+    /// Raises each of `masses` to at least `fraction` × the mass the stiffness was last set
+    /// from (nothing when contact is off in this step).
+    pub(crate) fn floor_masses(&self, masses: &mut [f64], fraction: f64) {
+        if !self.on {
+            return;
+        }
+        for (m, &m0) in masses.iter_mut().zip(&self.masses) {
+            *m = m.max(fraction * m0);
+        }
     }
 
     /// Adds the contact forces at `x` to `f_ext` (nothing when contact is off in this step).

@@ -4,8 +4,11 @@
 //! Fictitious masses: one isotropic mass per node, `m_i = mass_factor·R_i` (Δt = 1), with `R_i` the
 //! largest Gershgorin row sum of the node's rows of the tangent stiffness (element/stiffness.rs).
 //! Kinetic damping: `v += r/m`, `x += v`; when the kinetic energy drops (a peak was passed between
-//! `t − ½` and `t + ½`) the positions go back to the peak, `x −= ½·v_{t−½}`, and all velocities are
-//! zeroed. Convergence: `‖r_free‖ ≤ tol·‖f_ref‖` with `f_ref` the applied loads and the reactions
+//! `t − ½` and `t + ½`) the positions go back to the peak, `x −= ½·v_{t−½}`, and the velocities are
+//! zeroed. The free nodes and each rigid body have their own peaks (a fitting is the slowest mode
+//! of a balloon; see the loop). With self-contact the fictitious masses include the penalty
+//! stiffness of the active pairs, and the penalty stiffness stays what the masses at the start of
+//! the increment gave (`CONTACT_MASS_FLOOR`). Convergence: `‖r_free‖ ≤ tol·‖f_ref‖` with `f_ref` the applied loads and the reactions
 //! of the constrained dofs, and `KE ≤ kinetic_fraction·U`.
 
 use std::time::Instant;
@@ -28,7 +31,14 @@ const FIRE_ALPHA0: f64 = 0.1;
 const FIRE_F_ALPHA: f64 = 0.99;
 const FIRE_DT_MAX: f64 = 1.0;
 
-fn update_masses(sim: &mut Simulation, factor: f64) {
+/// Within an increment the contact stiffness stays what the masses at its start gave
+/// (`k = factor·m₀`): the penalty is part of the potential being minimised, and a stiffness that
+/// followed every mass update would move the equilibrium each time (a pressed pair rests at
+/// `gap − d = f/k`). Later mass updates keep each node's mass at least this fraction of `m₀`,
+/// so `k/m ≤ factor/0.25` stays well inside the stability bound of `Stiffness::MassScaled`.
+const CONTACT_MASS_FLOOR: f64 = 0.25;
+
+fn update_masses(sim: &mut Simulation, factor: f64, contact_stiffness: bool) {
     let Simulation {
         model,
         state,
@@ -50,6 +60,12 @@ fn update_masses(sim: &mut Simulation, factor: f64) {
         &mut ws.rows,
         &mut ws.gersh,
     );
+    // The penalty stiffness of the active contact pairs is part of the stiffness the
+    // masses must bound (else a node pressed by many pairs oscillates at the stability limit:
+    // seen on nasa-b1's seed as a period-2 cycle of kinetic-energy peaks).
+    if let Some(c) = sim.contact.as_ref() {
+        c.add_stiffness_rows(&mut ws.gersh);
+    }
     let mut rmax: f64 = 0.0;
     for &r in &ws.gersh {
         rmax = rmax.max(r);
@@ -59,8 +75,12 @@ fn update_masses(sim: &mut Simulation, factor: f64) {
         *m = factor * r.max(1e-12 * rmax).max(1e-300);
     }
     if let Some(c) = sim.contact.as_mut() {
-        // Δt = 1 and sanitised masses: cannot fail.
-        let _ = c.set_masses(&sim.ws.mass, 1.0);
+        if contact_stiffness {
+            // Δt = 1 and sanitised masses: cannot fail.
+            let _ = c.set_masses(&sim.ws.mass, 1.0);
+        } else {
+            c.floor_masses(&mut sim.ws.mass, CONTACT_MASS_FLOOR);
+        }
     }
 }
 
@@ -282,6 +302,8 @@ pub(crate) fn run(
     let nb = sim.model.bodies.len();
     let mut body_r = vec![([0.0; 3], [0.0; 3]); nb];
     let mut body_v = vec![([0.0; 3], [0.0; 3]); nb];
+    let mut body_ke = vec![0.0; nb];
+    let mut body_ke_prev = vec![0.0; nb];
     let mut total_iter = 0u64;
     let mut inc_iters = Vec::with_capacity(set.increments);
     let mut rel = f64::INFINITY;
@@ -302,11 +324,12 @@ pub(crate) fn run(
             ..
         } = sim;
         internal_forces(model, state, fields, ws, false);
-        update_masses(sim, set.mass_factor);
+        update_masses(sim, set.mass_factor, true);
         for (p, o) in sim.ws.prev_state.iter_mut().zip(&sim.fields.tri) {
             *p = o.state;
         }
         let mut ke_prev = 0.0;
+        body_ke_prev.iter_mut().for_each(|k| *k = 0.0);
         // node part of the kinetic energy of the current velocities when it is known without a
         // pass over the nodes (at rest: 0; after a kinetic-damping move: the sum kd_velocity
         // made); None after a FIRE update
@@ -411,18 +434,33 @@ pub(crate) fn run(
             }
             match set.algorithm {
                 Relaxation::KineticDamping => {
-                    let (ke_new, ke_new_nodes) = kd_velocity(sim, &body_r, &mut body_v);
-                    if ke_new < ke_prev {
-                        kd_reset(sim, &mut body_v);
+                    // Nodes and each rigid body have their own kinetic-energy peaks: a
+                    // fitting's fictitious mass (the sum of its tied nodes' stiff rows, ~1e8
+                    // on the balloons) makes it the slowest mode, and resetting it at every
+                    // peak of the film (every few tens of iterations while contact or
+                    // wrinkling keep the film busy) left nasa-b1's released bottom fitting
+                    // moving 1 µm per 1000 iterations under a 3.6 N out-of-balance force.
+                    let ke_new_nodes = kd_velocity(sim, &body_r, &mut body_v, &mut body_ke);
+                    for b in 0..nb {
+                        if body_ke[b] < body_ke_prev[b] {
+                            kd_reset_body(sim, b, &body_r, &mut body_v);
+                            body_ke_prev[b] = 0.0;
+                        } else {
+                            move_body(sim, b, &body_v, 1.0);
+                            body_ke_prev[b] = body_ke[b];
+                        }
+                    }
+                    if ke_new_nodes < ke_prev {
+                        kd_reset_nodes(sim);
                         ke_prev = 0.0;
                         ke_nodes = Some(0.0);
                         if since_mass >= set.mass_update_interval {
-                            update_masses(sim, set.mass_factor);
+                            update_masses(sim, set.mass_factor, false);
                             since_mass = 0;
                         }
                     } else {
-                        move_all(sim, &body_v, 1.0);
-                        ke_prev = ke_new;
+                        move_nodes(sim, 1.0);
+                        ke_prev = ke_new_nodes;
                         ke_nodes = Some(ke_new_nodes);
                     }
                 }
@@ -446,7 +484,7 @@ pub(crate) fn run(
                     fire_step(sim, &body_r, &mut body_v, fire_dt);
                     ke_nodes = None;
                     if since_mass >= set.mass_update_interval {
-                        update_masses(sim, set.mass_factor);
+                        update_masses(sim, set.mass_factor, false);
                         since_mass = 0;
                     }
                 }
@@ -568,12 +606,14 @@ fn kinetic(sim: &Simulation, body_v: &[([f64; 3], [f64; 3])], nodes: Option<f64>
     ke
 }
 
-/// `v += r/m` (Δt = 1); returns the new kinetic energy and its free-node part.
+/// `v += r/m` (Δt = 1); returns the free nodes' new kinetic energy and writes each body's
+/// into `body_ke`.
 fn kd_velocity(
     sim: &mut Simulation,
     body_r: &[([f64; 3], [f64; 3])],
     body_v: &mut [([f64; 3], [f64; 3])],
-) -> (f64, f64) {
+    body_ke: &mut [f64],
+) -> f64 {
     let Simulation {
         model, state, ws, ..
     } = sim;
@@ -603,71 +643,88 @@ fn kd_velocity(
             *part = [ke, 0.0, 0.0, 0.0];
         });
     let ke_nodes: f64 = ws.node_partial.iter().map(|p| p[0]).sum();
-    let mut ke = ke_nodes;
     for (b, def) in model.bodies.iter().enumerate() {
         let bm = body_mass(def, &state.bodies[b], &state.x, mass, 0.0);
-        let (f, t) = body_r[b];
-        let inv = bm
-            .inertia
-            .try_inverse()
-            .unwrap_or_else(nalgebra::Matrix3::zeros);
-        let dw = inv * nalgebra::Vector3::from(t);
+        let (dv, dw) = body_increment(&bm, body_r[b]);
         let (v, w) = &mut body_v[b];
         for k in 0..3 {
-            v[k] += f[k] / bm.mass;
+            v[k] += dv[k];
             w[k] += dw[k];
         }
         let iw = bm.inertia * nalgebra::Vector3::from(*w);
-        ke += 0.5 * bm.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+        body_ke[b] = 0.5 * bm.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
             + 0.5 * (iw[0] * w[0] + iw[1] * w[1] + iw[2] * w[2]);
     }
-    (ke, ke_nodes)
+    ke_nodes
 }
 
-/// Kinetic-energy peak: move back to the peak, `x −= ½(v − r/m)`, and stop.
-fn kd_reset(sim: &mut Simulation, body_v: &mut [([f64; 3], [f64; 3])]) {
-    {
-        let Simulation {
-            model, state, ws, ..
-        } = sim;
-        let mass = &ws.mass;
-        let resid = &ws.resid;
-        let mask = &ws.mask;
-        state
-            .x
-            .par_chunks_mut(NODE_CHUNK)
-            .zip(state.v.par_chunks_mut(NODE_CHUNK))
-            .enumerate()
-            .for_each(|(ci, (xc, vc))| {
-                let base = ci * NODE_CHUNK;
-                for k in 0..xc.len() {
-                    let a = base + k;
-                    if mask[a] & 16 != 0 {
-                        continue;
-                    }
-                    let inv = 1.0 / mass[a];
-                    for d in 0..3 {
-                        let v_old = vc[k][d] - resid[a][d] * inv;
-                        xc[k][d] -= 0.5 * v_old;
-                        vc[k][d] = 0.0;
-                    }
+/// A body's velocity increment of one iteration, `(F/M, I⁻¹T)`.
+fn body_increment(bm: &crate::rigid::BodyMass, r: ([f64; 3], [f64; 3])) -> ([f64; 3], [f64; 3]) {
+    let (f, t) = r;
+    let inv = bm
+        .inertia
+        .try_inverse()
+        .unwrap_or_else(nalgebra::Matrix3::zeros);
+    let dw = inv * nalgebra::Vector3::from(t);
+    (
+        [f[0] / bm.mass, f[1] / bm.mass, f[2] / bm.mass],
+        [dw[0], dw[1], dw[2]],
+    )
+}
+
+/// Kinetic-energy peak of the free nodes: move them back to the peak, `x −= ½(v − r/m)`, and
+/// stop them.
+fn kd_reset_nodes(sim: &mut Simulation) {
+    let Simulation { state, ws, .. } = sim;
+    let mass = &ws.mass;
+    let resid = &ws.resid;
+    let mask = &ws.mask;
+    state
+        .x
+        .par_chunks_mut(NODE_CHUNK)
+        .zip(state.v.par_chunks_mut(NODE_CHUNK))
+        .enumerate()
+        .for_each(|(ci, (xc, vc))| {
+            let base = ci * NODE_CHUNK;
+            for k in 0..xc.len() {
+                let a = base + k;
+                if mask[a] & 16 != 0 {
+                    continue;
                 }
-            });
-        // bodies: undo half of the previous velocity (the added part is r/m; approximate the
-        // previous velocity by the current one minus that increment — recomputed cheaply by
-        // halving the current velocity step)
-        for (b, def) in model.bodies.iter().enumerate() {
-            let bs = &mut state.bodies[b];
-            let (v, w) = body_v[b];
-            for k in 0..3 {
-                bs.position[k] -= 0.5 * v[k];
+                let inv = 1.0 / mass[a];
+                for d in 0..3 {
+                    let v_old = vc[k][d] - resid[a][d] * inv;
+                    xc[k][d] -= 0.5 * v_old;
+                    vc[k][d] = 0.0;
+                }
             }
-            rotate(bs, &(-0.5 * nalgebra::Vector3::from(w)));
-            place_tied_nodes(def, bs, &model.x0, &mut state.x, &mut state.v);
-        }
+        });
+}
+
+/// Kinetic-energy peak of body `b`: back to the peak, `x −= ½(v − F/M)` (and the rotation),
+/// stopped, tied nodes placed.
+fn kd_reset_body(
+    sim: &mut Simulation,
+    b: usize,
+    body_r: &[([f64; 3], [f64; 3])],
+    body_v: &mut [([f64; 3], [f64; 3])],
+) {
+    let Simulation {
+        model, state, ws, ..
+    } = sim;
+    let def = &model.bodies[b];
+    let bm = body_mass(def, &state.bodies[b], &state.x, &ws.mass, 0.0);
+    let (dv, dw) = body_increment(&bm, body_r[b]);
+    let (v, w) = body_v[b];
+    let bs = &mut state.bodies[b];
+    let mut w_old = nalgebra::Vector3::zeros();
+    for k in 0..3 {
+        bs.position[k] -= 0.5 * (v[k] - dv[k]);
+        w_old[k] = w[k] - dw[k];
     }
-    sim.state.stop();
-    body_v.iter_mut().for_each(|b| *b = ([0.0; 3], [0.0; 3]));
+    rotate(bs, &(-0.5 * w_old));
+    place_tied_nodes(def, bs, &model.x0, &mut state.x, &mut state.v);
+    body_v[b] = ([0.0; 3], [0.0; 3]);
 }
 
 fn kd_reset_no_back(sim: &mut Simulation, body_v: &mut [([f64; 3], [f64; 3])]) {
@@ -675,11 +732,9 @@ fn kd_reset_no_back(sim: &mut Simulation, body_v: &mut [([f64; 3], [f64; 3])]) {
     body_v.iter_mut().for_each(|b| *b = ([0.0; 3], [0.0; 3]));
 }
 
-/// `x += h·v` for free nodes and bodies (tied nodes placed rigidly).
-fn move_all(sim: &mut Simulation, body_v: &[([f64; 3], [f64; 3])], h: f64) {
-    let Simulation {
-        model, state, ws, ..
-    } = sim;
+/// `x += h·v` for the free nodes.
+fn move_nodes(sim: &mut Simulation, h: f64) {
+    let Simulation { state, ws, .. } = sim;
     let mask = &ws.mask;
     state
         .x
@@ -697,14 +752,25 @@ fn move_all(sim: &mut Simulation, body_v: &[([f64; 3], [f64; 3])], h: f64) {
                 }
             }
         });
-    for (b, def) in model.bodies.iter().enumerate() {
-        let bs = &mut state.bodies[b];
-        let (v, w) = body_v[b];
-        for k in 0..3 {
-            bs.position[k] += h * v[k];
-        }
-        rotate(bs, &(h * nalgebra::Vector3::from(w)));
-        place_tied_nodes(def, bs, &model.x0, &mut state.x, &mut state.v);
+}
+
+/// `x += h·v` for body `b`, its tied nodes placed rigidly.
+fn move_body(sim: &mut Simulation, b: usize, body_v: &[([f64; 3], [f64; 3])], h: f64) {
+    let Simulation { model, state, .. } = sim;
+    let bs = &mut state.bodies[b];
+    let (v, w) = body_v[b];
+    for k in 0..3 {
+        bs.position[k] += h * v[k];
+    }
+    rotate(bs, &(h * nalgebra::Vector3::from(w)));
+    place_tied_nodes(&model.bodies[b], bs, &model.x0, &mut state.x, &mut state.v);
+}
+
+/// `x += h·v` for free nodes and bodies (tied nodes placed rigidly).
+fn move_all(sim: &mut Simulation, body_v: &[([f64; 3], [f64; 3])], h: f64) {
+    move_nodes(sim, h);
+    for b in 0..sim.model.bodies.len() {
+        move_body(sim, b, body_v, h);
     }
 }
 
