@@ -12,8 +12,9 @@ use crate::ContactError;
 /// from every triangle it does not share (those lie outside its star), so with
 /// `fraction < ½` no pair of the flat film is within its gap, however the triangle sizes vary
 /// over the mesh; 0.2 (the clefting test's default) leaves room for the in-plane distortion of
-/// wrinkled elements. A pair keeps the smallest gap of its nodes, hence at most `fraction`
-/// times the altitude round its vertex.
+/// wrinkled elements. A vertex–triangle pair's gap is at most the vertex's own (the triangle's
+/// node gaps interpolated at the closest point, capped by the vertex's), hence at most
+/// `fraction` times the altitude round its vertex.
 pub fn gaps_from_altitudes(
     n_nodes: usize,
     triangles: &[[u32; 3]],

@@ -22,7 +22,8 @@
 //! # Ok::<(), cleft_contact::ContactError>(())
 //! ```
 //! - A gap per node: [`SelfContact::set_node_gaps`], e.g. from [`gaps_from_altitudes`]
-//!   (a fraction of the altitudes round each node; a pair keeps the smallest gap of its nodes).
+//!   (a fraction of the altitudes round each node; a vertex–triangle pair's gap and stiffness
+//!   are the triangle's node values interpolated at the closest point, capped by the vertex's).
 //! - Contact off for a step = don't call `compute`.
 //! - Masks: [`SelfContact::set_triangle_active`] (per triangle), [`SelfContact::set_node_excluded`]
 //!   (per node); both trigger a new broad phase.

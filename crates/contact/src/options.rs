@@ -10,8 +10,10 @@ use crate::ContactError;
 pub enum Stiffness {
     /// One stiffness for every pair, in N/m.
     Constant(f64),
-    /// `k_pair = factor · min_i m_i / Δt²` over the (up to four) nodes of the pair, from the
-    /// nodal masses `m_i` and the time step `Δt` given by [`crate::SelfContact::set_nodal_masses`].
+    /// `k_i = factor · m_i / Δt²` per node, from the nodal masses `m_i` and the time step `Δt`
+    /// given by [`crate::SelfContact::set_nodal_masses`]; a vertex–triangle pair takes
+    /// `min(k_v, 1/Σ bᵢ/kᵢ)` at its closest point (weights `b`), an edge–edge pair the
+    /// smallest `k_i` of its four nodes.
     ///
     /// Why this rule: a node of mass `m` on a spring `k` integrated by central differences is
     /// stable for `Δt < 2 √(m/k)`, i.e. `k < 4 m/Δt²`. A node can sit in several pairs at once

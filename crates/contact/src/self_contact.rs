@@ -342,7 +342,7 @@ pub struct SelfContact {
     /// The largest pair gap (m): what the broad phase, the margins and the narrow phase's
     /// skip tests are sized for (a pair's own gap is never larger).
     gap: f64,
-    /// Gap of each node (m); a pair keeps the smallest gap of its nodes
+    /// Gap of each node (m), from which the pairs take theirs
     /// ([`set_node_gaps`](SelfContact::set_node_gaps)). All `gap` unless set.
     node_gap: Vec<f64>,
     /// Gap of each edge, the smaller of its two nodes' (m): what its bend weight is
@@ -606,9 +606,11 @@ impl SelfContact {
         &self.node_gap
     }
 
-    /// Gives every node its own gap (m, positive and finite): a pair then keeps its surfaces
-    /// the **smallest** gap of its (three or four) nodes apart, and an edge's bend weight is
-    /// measured against the smaller gap of its two nodes. The candidate list is rebuilt at
+    /// Gives every node its own gap (m, positive and finite): a vertex–triangle pair then keeps
+    /// its surfaces `min(g_v, Σ bᵢgᵢ)` apart (the triangle's node gaps interpolated at the
+    /// closest point, capped by the vertex's: `vt_law`), an edge–edge pair the smallest gap of
+    /// its four nodes, and an edge's bend weight is measured against the smaller gap of its
+    /// two nodes. The candidate list is rebuilt at
     /// the next step; the margins restart from `margin_factor ·` the largest gap.
     ///
     /// Why per node: a single gap must be below about half the smallest triangle altitude
@@ -620,14 +622,12 @@ impl SelfContact {
     /// every pair's gap is below `f` times the altitude of the triangles round its vertex,
     /// so the flat-film condition holds pair by pair while the gap grows with the mesh.
     ///
-    /// The smallest of the nodes' gaps, not a blend: the same pair gap wherever a vertex
-    /// lands on the patch of triangles round a node whose own gap is the smallest (the common
-    /// case on a graded mesh: the vertex's own gap), so the hand-over between features stays
-    /// continuous there; where two neighbouring triangles' gaps differ, the energy jumps by
-    /// `½k(g₁ − g₂)²` at most as a vertex passes from one to the other.
-    /// (Tried: the vertex's own gap for its vertex–triangle pairs, continuous everywhere; on
-    /// the nasa-b1 thesis clefting test it stalled just the same and ended with 8
-    /// intersecting pairs at the top fitting where this rule had none.)
+    /// Interpolated, not the smallest of the pair's four nodes (the rule until 2026-12-14):
+    /// that one jumped by `k·Δg` in force where a vertex passed onto a neighbouring triangle
+    /// (`tests/graded_gaps.rs`). Tried before that: the vertex's own gap alone; on the nasa-b1
+    /// thesis clefting test it ended with 8 intersecting pairs at the top fitting (a vertex
+    /// with a large gap against the fitting's small triangles), which the cap by the
+    /// triangle's interpolated gap avoids.
     pub fn set_node_gaps(&mut self, gaps: &[f64]) -> Result<(), ContactError> {
         if gaps.len() != self.n_nodes {
             return Err(ContactError::LengthMismatch {
@@ -700,8 +700,8 @@ impl SelfContact {
     }
 
     /// Gives the nodal masses (kg, one per node, positive) and the time step `dt` (s) used by
-    /// [`Stiffness::MassScaled`]: node `i` gets `k_i = factor·m_i/dt²`, a pair the smallest `k_i`
-    /// of its nodes. For a relaxation with fictitious masses sized for `dt = 1`, pass `dt = 1`.
+    /// [`Stiffness::MassScaled`]: node `i` gets `k_i = factor·m_i/dt²`, a pair its stiffness
+    /// from these (see [`Stiffness::MassScaled`]). For a relaxation with fictitious masses sized for `dt = 1`, pass `dt = 1`.
     /// Ignored (but validated) under `Stiffness::Constant`.
     pub fn set_nodal_masses(&mut self, masses: &[f64], dt: f64) -> Result<(), ContactError> {
         if masses.len() != self.n_nodes {
