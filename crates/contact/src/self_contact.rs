@@ -1008,11 +1008,7 @@ impl SelfContact {
         }
         self.ee_new.clear();
         let fat = Vector::splat(r);
-        let excl = Exclusion {
-            start: &self.nbr_start,
-            nbr: &self.nbr,
-            rings: self.opts.exclusion_rings,
-        };
+        let excl = Exclusion::new(&self.nbr_start, &self.nbr, self.opts.exclusion_rings);
         let xr = &self.x_ref;
         let x = |i: u32| Vector::from_array(xr[i as usize]);
         let edges = &self.edges;
@@ -1266,11 +1262,7 @@ impl SelfContact {
             let tri_active = &self.tri_active;
             let node_gap = &self.node_gap;
             let margin = self.margin;
-            let excl = Exclusion {
-                start: &self.nbr_start,
-                nbr: &self.nbr,
-                rings: self.opts.exclusion_rings,
-            };
+            let excl = Exclusion::new(&self.nbr_start, &self.nbr, self.opts.exclusion_rings);
             let old = &self.vt_old_chunks[..old_n.min(nchunks)];
             for_each_split!(
                 small,
@@ -1393,11 +1385,7 @@ impl SelfContact {
             let edge_gap = &self.edge_gap;
             // The pair's own radius: `r` less what its gap is below the largest.
             let slack = self.gap;
-            let excl = Exclusion {
-                start: &self.nbr_start,
-                nbr: &self.nbr,
-                rings: self.opts.exclusion_rings,
-            };
+            let excl = Exclusion::new(&self.nbr_start, &self.nbr, self.opts.exclusion_rings);
             for_each_split!(
                 small,
                 elist
@@ -1951,7 +1939,11 @@ struct Exclusion<'a> {
     rings: u8,
 }
 
-impl Exclusion<'_> {
+impl<'a> Exclusion<'a> {
+    fn new(start: &'a [u32], nbr: &'a [u32], rings: u8) -> Self {
+        Exclusion { start, nbr, rings }
+    }
+
     fn of(&self, a: u32) -> &[u32] {
         &self.nbr[self.start[a as usize] as usize..self.start[a as usize + 1] as usize]
     }
