@@ -104,6 +104,9 @@ pub struct ContactOptions {
     /// Leaving out the near rings keeps contact to film brought together by folding. What it
     /// gives up: within `rings − 1` elements of a crease the two layers of a fold are not kept
     /// apart (further out they are; `contact::intersections` still reports any crossing).
+    /// Measured on the nasa-b1 clefting test at thesis resolution with 3: the seed stalled
+    /// just the same, and the gathered hull passed through itself (463 intersecting pairs,
+    /// 460 of them less than three edges apart), so the clefting test keeps 1.
     pub exclusion_rings: u8,
 }
 

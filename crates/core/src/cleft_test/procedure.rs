@@ -655,16 +655,13 @@ pub fn cleft_from_symmetric(
     let mut converged = steps.iter().all(|s| s.converged);
     let mut seed_lateral = 0.0;
     if cfg.contact {
-        // Pairs less than three edges apart left out: the wrinkled hull gathers in-plane to
-        // an eighth of its reference spacing where lobes are drawn into the cleft, and a gap
-        // sized from the reference altitudes would push that neighbourhood apart
-        // (`ContactOptions::exclusion_rings`).
+        // The default contact options: only pairs sharing a node are left out. (Leaving out
+        // pairs less than three edges apart, `ContactOptions::exclusion_rings = 3`, let the
+        // gathered hull pass through itself: 463 intersecting pairs on nasa-b1 at thesis
+        // resolution, 460 of them within the excluded rings.)
         sim.enable_contact_by_altitude(
             cfg.contact_gap_fraction,
-            crate::contact::ContactOptions {
-                exclusion_rings: 3,
-                ..Default::default()
-            },
+            crate::contact::ContactOptions::default(),
         )?;
     }
 
