@@ -351,6 +351,11 @@ pub struct SelfContact {
     opts: ContactOptions,
     /// Per-node stiffness candidate: `factor·m/Δt²` (or the constant).
     node_k: Vec<f64>,
+    /// `[g_i, k_i, 1/k_i]` of every node, packed for the narrow phase's lookups of a pair's
+    /// law ([`vt_law`]: one cache line per node instead of two arrays, and no division per
+    /// corner). Derived from `node_gap` and `node_k` by
+    /// [`refresh_law`](SelfContact::refresh_law) whenever either changes.
+    node_law: Vec<[f64; 3]>,
     masses_set: bool,
 
     ws: BvhWorkspace,
@@ -535,6 +540,7 @@ impl SelfContact {
             edge_gap: Vec::new(),
             opts: options,
             node_k: vec![0.0; n_nodes],
+            node_law: Vec::new(),
             masses_set: false,
             ws: BvhWorkspace::default(),
             tri_tree: Tree::default(),
@@ -592,6 +598,7 @@ impl SelfContact {
         if let Stiffness::Constant(k) = options.stiffness {
             s.node_k.fill(k);
         }
+        s.refresh_law();
         Ok(s)
     }
 
@@ -641,6 +648,7 @@ impl SelfContact {
             return Err(ContactError::BadGap(g));
         }
         self.node_gap.copy_from_slice(gaps);
+        self.refresh_law();
         self.edge_gap.clear();
         self.edge_gap.extend(
             self.edges
@@ -652,6 +660,18 @@ impl SelfContact {
         self.list_valid = false;
         self.inner_valid = false;
         Ok(())
+    }
+
+    /// Re-derives `node_law` from `node_gap` and `node_k` (a zero stiffness, before the
+    /// masses are set, has an infinite compliance; `compute` refuses to run then).
+    fn refresh_law(&mut self) {
+        self.node_law.clear();
+        self.node_law.extend(
+            self.node_gap
+                .iter()
+                .zip(&self.node_k)
+                .map(|(&g, &k)| [g, k, 1.0 / k]),
+        );
     }
 
     /// The Verlet margin of the current candidate list (m): `margin_factor · gap`, or what
@@ -684,6 +704,7 @@ impl SelfContact {
             self.masses_set = false;
             if let Stiffness::Constant(k) = options.stiffness {
                 self.node_k.fill(k);
+                self.refresh_law();
             }
         }
         self.opts = options;
@@ -727,6 +748,7 @@ impl SelfContact {
             for (k, m) in self.node_k.iter_mut().zip(masses) {
                 *k = c * m;
             }
+            self.refresh_law();
             self.masses_set = true;
         }
         Ok(())
@@ -1557,7 +1579,7 @@ impl SelfContact {
         let edges = &self.edges;
         let tri_edges = &self.tri_edges;
         let node_k = &self.node_k;
-        let node_gap = &self.node_gap;
+        let node_law = &self.node_law;
         let edge_gap = &self.edge_gap;
         let x = |i: u32| Vector::from_array(positions[i as usize]);
         // Unit normals of this step (computed with the bends when edge–edge pairs are on).
@@ -1639,8 +1661,7 @@ impl SelfContact {
                         tris,
                         tri_edges,
                         edges,
-                        node_k,
-                        node_gap,
+                        node_law,
                         normals,
                         reach,
                     );
@@ -2010,16 +2031,27 @@ impl<'a> Exclusion<'a> {
 /// `½ k (g − d)²`. Where `g` and `k` vary along the surface that force is not the energy's
 /// whole gradient (the tangential terms `½(g−d)²∇k + k(g−d)∇g` are left out: a frictionless
 /// contact pushes along the normal); with one gap and one stiffness it is exact.
-#[inline]
-fn vt_law(node_gap: &[f64], node_k: &[f64], v: u32, tri: &[u32; 3], bary: &[f64; 3]) -> (f64, f64) {
-    let mut g = 0.0;
-    let mut h = 0.0;
+#[inline(always)]
+fn vt_law(law: &[[f64; 3]], v: u32, tri: &[u32; 3], bary: &[f64; 3]) -> (f64, f64) {
+    let [gv, kv, _] = law[v as usize];
+    let (mut g, mut h) = (0.0, 0.0);
     for i in 0..3 {
-        g += bary[i] * node_gap[tri[i] as usize];
-        h += bary[i] / node_k[tri[i] as usize];
+        let [gi, _, ci] = law[tri[i] as usize];
+        g += bary[i] * gi;
+        h += bary[i] * ci;
     }
     let kt = if h > 0.0 { 1.0 / h } else { f64::INFINITY };
-    (node_gap[v as usize].min(g), node_k[v as usize].min(kt))
+    (gv.min(g), kv.min(kt))
+}
+
+/// The gap alone of [`vt_law`] (no division): all the classification of a candidate needs.
+#[inline(always)]
+fn vt_gap(law: &[[f64; 3]], v: u32, tri: &[u32; 3], bary: &[f64; 3]) -> f64 {
+    let mut g = 0.0;
+    for i in 0..3 {
+        g += bary[i] * law[tri[i] as usize][0];
+    }
+    law[v as usize][0].min(g)
 }
 
 /// An upper bound of the gap of the vertex–triangle pair (`v`, `tri`) wherever its closest
@@ -2072,7 +2104,8 @@ struct Cls {
     feature: Feature,
     pt: PointTriangle,
     sep: Vector,
-    dist: f64,
+    /// Squared distance to the closest point.
+    dist2: f64,
 }
 
 /// Placeholder closest point of a candidate skipped as provably beyond the gap.
@@ -2125,15 +2158,12 @@ fn vertex_group(
     tris: &[[u32; 3]],
     tri_edges: &[[u32; 3]],
     edges: &[[u32; 2]],
-    node_k: &[f64],
-    node_gap: &[f64],
+    law: &[[f64; 3]],
     normals: Option<&[Vector]>,
     reach: f64,
 ) {
     let v = cands[group[0].0 as usize].v;
     let p = x(v);
-    // Gap and stiffness of a pair at its closest point ([`vt_law`]).
-    let law = |tri: &[u32; 3], bary: &[f64; 3]| vt_law(node_gap, node_k, v, tri, bary);
     cls.clear();
     for &(gi, d0) in group {
         let c = &mut cands[gi as usize];
@@ -2144,7 +2174,7 @@ fn vertex_group(
                 feature: Feature::Far,
                 pt: FAR,
                 sep: Vector::ZERO,
-                dist: f64::INFINITY,
+                dist2: f64::INFINITY,
             });
             continue;
         }
@@ -2152,12 +2182,15 @@ fn vertex_group(
         let [a, b, cc] = tri.map(x);
         let pt = point_triangle(p, a, b, cc);
         let sep = p - pt.closest;
-        let dist = sep.length();
-        // Not within the gap: no force, and the side is forgotten, to be taken afresh when
-        // the pair comes closer (it cannot cross the face without coming within the gap
-        // first). Such a triangle has no say in ownership either: every feature it contains
-        // is at least as far, so none of them carries a force.
-        let feature = if dist >= law(&tri, &pt.bary).0 {
+        // Squared: the root is taken only for a pair that carries a force off the face.
+        let dist2 = sep.length_squared();
+        // Not within the gap (its gap and stiffness at the closest point: [`vt_law`]): no
+        // force, and the side is forgotten, to be taken afresh when the pair comes closer (it
+        // cannot cross the face without coming within the gap first). Such a triangle has no
+        // say in ownership either: every feature it contains is at least as far, so none of
+        // them carries a force.
+        let g = vt_gap(law, v, &tri, &pt.bary);
+        let feature = if dist2 >= g * g {
             c.side = 0;
             Feature::Far
         } else {
@@ -2168,7 +2201,7 @@ fn vertex_group(
             feature,
             pt,
             sep,
-            dist,
+            dist2,
         });
     }
     for (i, &(gi, _)) in group.iter().enumerate() {
@@ -2176,7 +2209,7 @@ fn vertex_group(
             feature,
             pt,
             sep,
-            dist,
+            dist2,
             ..
         } = cls[i];
         let c = &mut cands[gi as usize];
@@ -2201,13 +2234,14 @@ fn vertex_group(
             Feature::Edge(_) | Feature::Vertex(_) => {
                 // Outside the face region (within the gap): the side is not used; it was
                 // forgotten when the pair was last farther than the gap.
-                if dist <= 0.0 || !owns(i, feature, cls, tris, edges) {
+                if dist2 <= 0.0 || !owns(i, feature, cls, tris, edges) {
                     continue;
                 }
+                let dist = dist2.sqrt();
                 (dist, sep / dist)
             }
         };
-        let (gap, k) = law(&tri, &pt.bary);
+        let (gap, k) = vt_law(law, v, &tri, &pt.bary);
         if d >= gap || u == Vector::ZERO {
             continue;
         }

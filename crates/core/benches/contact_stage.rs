@@ -7,7 +7,9 @@
 //! positions.
 //!
 //! Run: `cargo bench -p cleft-core --bench contact_stage -- [TRIANGLES,...]`
-//! (default 10000,54400).
+//! (default 10000,54400). `CLEFT_BENCH_NO_EDGE_EDGE=1` turns the edge–edge pairs off (their
+//! share of the cost); after the table line, the inner-list refreshes and the mean
+//! candidate and inner-list lengths per step.
 
 use std::time::{Duration, Instant};
 
@@ -98,7 +100,9 @@ fn main() {
         let mut sim = Simulation::new(b.build().expect("model"));
         let nn = pos0.len();
         let upper: Vec<bool> = pos0.iter().map(|p| p[2] > 0.6 * gap).collect();
-        let opts = ContactOptions::default();
+        let mut opts = ContactOptions::default();
+        // Without edge–edge pairs: splits off their cost (bend pass, edge lists).
+        opts.edge_edge = std::env::var_os("CLEFT_BENCH_NO_EDGE_EDGE").is_none();
         let mut contact = SelfContact::new(nn, &tris, gap, opts).unwrap();
         contact
             .set_nodal_masses(&sim.model.node_mass, 1e-6)
@@ -111,6 +115,8 @@ fn main() {
         let (mut te, mut tc) = (Duration::ZERO, Duration::ZERO);
         let (mut tb, mut tn) = (Duration::ZERO, Duration::ZERO);
         let (mut rebuilds, mut active) = (0, 0);
+        let mut inner_refreshes = 0;
+        let (mut cand_sum, mut inner_sum) = (0usize, 0usize);
         for s in 0..steps {
             let ph = 2.0 * std::f64::consts::PI * s as f64 / 200.0;
             for (i, p) in sim.state.x.iter_mut().enumerate() {
@@ -128,6 +134,9 @@ fn main() {
             let st = contact.compute(&sim.state.x, &mut fc).unwrap();
             tc += t.elapsed();
             rebuilds += st.list_rebuilt as usize;
+            inner_refreshes += st.inner_list_rebuilt as usize;
+            cand_sum += st.candidates;
+            inner_sum += st.inner_candidates;
             tb += st.broad_phase;
             tn += st.narrow_phase;
             active = st.active_pairs();
@@ -146,6 +155,12 @@ fn main() {
             tn.as_secs_f64() * 1e3 / steps as f64,
             active,
             rebuilds
+        );
+        println!(
+            "{:>8} inner refreshes {inner_refreshes}, mean candidates {}, inner {}",
+            "",
+            cand_sum / steps,
+            inner_sum / steps
         );
     }
 }
