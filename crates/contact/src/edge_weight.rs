@@ -13,8 +13,17 @@
 //! with `ψ(x) = 3x² − 2x³` on `[0, 1]` (0 below, 1 above), `s, t` the closest-point parameters,
 //! `L₁, L₂` the edge lengths, `g` the gap (so the fade covers one gap of length at each end:
 //! the band in which the endpoint's own vertex–edge contact is also within the gap), and
-//! `q = 1 − (d₁·d₂)²/(|d₁|²|d₂|²) = sin²θ` with `q₀ = 0.05` (θ ≈ 13°: below it the crossing
-//! point runs along the edges faster than the pair force can follow, see the module tests).
+//! `q = 1 − (d₁·d₂)²/(|d₁|²|d₂|²) = sin²θ` with `q₀ = min(0.05, (g/L_min)²)`,
+//! `L_min = min(L₁, L₂)`. Below `q₀` the pair fades out: the crossing point of nearly parallel
+//! edges runs along them faster than the pair force can follow (0.05, θ ≈ 13°, see the module
+//! tests). But the fade is safe only where the endpoints' own vertex–edge pairs take over,
+//! i.e. where the shorter edge's ends are within one gap of the other edge's line:
+//! `L_min·sin θ ≤ g`. For edges a few gaps long that is about 13° anyway; for the long
+//! slivers at a balloon's fittings (0.51 m meridional edges, a 3 mm gap, neighbouring
+//! meridians 1–3° apart) a fixed 13° left long edges crossing in their middles without any
+//! pair: on the nasa-b1 clefting test at thesis resolution, edges of lobes two apart passed
+//! through each other near the top fitting at 2.4° (found 2026-12-17). Hence the cap
+//! `(g/L_min)²` (0.34° there).
 //!
 //! Edge–edge pairs are further needed only where both edges are *ridges*. The region on one
 //! side of a locally flat or concave (valley) surface is convex, so a straight edge whose two
@@ -39,7 +48,8 @@
 
 use parry3d_f64::math::Vector;
 
-/// `sin²θ` below which the parallel fade starts to act (θ ≈ 13°), see the module docs.
+/// Largest `sin²θ` below which the parallel fade acts (θ ≈ 13°); an edge pair's own is
+/// `min(PARALLEL_Q0, (g/L_min)²)`, see the module docs.
 pub const PARALLEL_Q0: f64 = 0.05;
 
 #[inline]
@@ -73,11 +83,17 @@ pub fn edge_pair_weight(
     let l1 = a.sqrt();
     let l2 = e.sqrt();
     let q = 1.0 - b * b / (a * e);
+    // The pair's own parallel threshold q₀ = min(PARALLEL_Q0, (g/L_min)²) (module docs).
+    let first_shorter = l1 <= l2;
+    let l_min = l1.min(l2);
+    let q0_len = (gap / l_min).powi(2);
+    let q0 = PARALLEL_Q0.min(q0_len);
     let (w1, g1) = psi(s * l1 / gap);
     let (w2, g2) = psi((1.0 - s) * l1 / gap);
     let (w3, g3) = psi(t * l2 / gap);
     let (w4, g4) = psi((1.0 - t) * l2 / gap);
-    let (w5, g5) = psi(q / PARALLEL_Q0);
+    let x5 = q / q0;
+    let (w5, g5) = psi(x5);
     let w = w1 * w2 * w3 * w4 * w5;
     let zero = [Vector::ZERO; 4];
     if w == 0.0 || (g1 == 0.0 && g2 == 0.0 && g3 == 0.0 && g4 == 0.0 && g5 == 0.0) {
@@ -115,16 +131,25 @@ pub fn edge_pair_weight(
     let o2 = w1 * w3 * w4 * w5 * g2 / gap;
     let o3 = w1 * w2 * w4 * w5 * g3 / gap;
     let o4 = w1 * w2 * w3 * w5 * g4 / gap;
-    let o5 = w1 * w2 * w3 * w4 * g5 / PARALLEL_Q0;
+    let o5 = w1 * w2 * w3 * w4 * g5;
+    // x5 = q/q₀: ∂x5 = ∂q/q₀, plus (2·x5/L_min)·∂L_min where q₀ = (g/L_min)².
+    let c5 = if q0_len < PARALLEL_Q0 {
+        2.0 * x5 / l_min
+    } else {
+        0.0
+    };
+    let (c5_1, c5_2) = if first_shorter { (c5, 0.0) } else { (0.0, c5) };
+    let x5_d1 = q_d1 / q0 + l1_d1 * c5_1;
+    let x5_d2 = q_d2 / q0 + l2_d2 * c5_2;
     // x1 = s L1, x2 = (1−s) L1, x3 = t L2, x4 = (1−t) L2, x5 = q
     let w_d1 = (s_d1 * l1 + l1_d1 * s) * o1
         + (l1_d1 * (1.0 - s) - s_d1 * l1) * o2
         + t_d1 * (l2 * o3 - l2 * o4)
-        + q_d1 * o5;
+        + x5_d1 * o5;
     let w_d2 = s_d2 * (l1 * o1 - l1 * o2)
         + (t_d2 * l2 + l2_d2 * t) * o3
         + (l2_d2 * (1.0 - t) - t_d2 * l2) * o4
-        + q_d2 * o5;
+        + x5_d2 * o5;
     let w_r = s_r * (l1 * o1 - l1 * o2) + t_r * (l2 * o3 - l2 * o4);
     // d1 = p1 − p0, d2 = q1 − q0, r = p0 − q0
     (w, [w_r - w_d1, w_d1, -w_d2 - w_r, w_d2])
@@ -235,7 +260,8 @@ mod tests {
 
     #[test]
     fn weight_is_one_for_a_central_crossing_and_fades_at_the_ends() {
-        let gap = 0.1;
+        // Unit edges and a gap of a quarter of their length: q₀ = PARALLEL_Q0.
+        let gap = 0.25;
         // Perpendicular unit edges crossing at their midpoints: every factor is 1.
         let x = [
             Vector::new(-0.5, 0.0, 0.0),
@@ -246,8 +272,8 @@ mod tests {
         assert_eq!(weight_of(&x, gap), Some(1.0));
         // Crossing at s·L = gap/2 from the first edge's start: ψ(½) = ½.
         let x2 = [
-            x[0] + Vector::new(0.45, 0.0, 0.0),
-            x[1] + Vector::new(0.45, 0.0, 0.0),
+            x[0] + Vector::new(0.5 - 0.5 * gap, 0.0, 0.0),
+            x[1] + Vector::new(0.5 - 0.5 * gap, 0.0, 0.0),
             x[2],
             x[3],
         ];
@@ -270,6 +296,30 @@ mod tests {
             ];
             let w = weight_of(&y, gap).unwrap();
             assert!((w - want).abs() < 1e-12, "{deg}°: {w} vs {want}");
+        }
+        // Long edges (gap a tenth of their length): q₀ = (g/L)² = 0.01, so 10° (q = 0.0302)
+        // has full weight and 3° (q = 0.00274) fades to ψ(0.274); with a fixed 13° both
+        // would fade, and long edges crossing at a few degrees would have no pair.
+        let gap = 0.1;
+        for (deg, want) in [
+            (10.0f64, 1.0),
+            (3.0, {
+                let z = 3f64.to_radians().sin().powi(2) / 0.01;
+                z * z * (3.0 - 2.0 * z)
+            }),
+        ] {
+            let (sn, cs) = deg.to_radians().sin_cos();
+            let y = [
+                x[0],
+                x[1],
+                Vector::new(-0.5 * cs, -0.5 * sn, 0.05),
+                Vector::new(0.5 * cs, 0.5 * sn, 0.05),
+            ];
+            let w = weight_of(&y, gap).unwrap();
+            assert!(
+                (w - want).abs() < 1e-12,
+                "long edges, {deg}°: {w} vs {want}"
+            );
         }
     }
 
@@ -346,7 +396,44 @@ mod tests {
 
     #[test]
     fn gradient_matches_finite_differences() {
-        let gap = 0.2;
+        // 0.2: q₀ = PARALLEL_Q0 for most pairs; 0.05: q₀ = (g/L_min)² for all (its gradient).
+        for gap in [0.2, 0.05] {
+            gradient_matches_finite_differences_at(gap);
+        }
+    }
+
+    /// The parallel fade of long edges (q₀ = (g/L_min)², which moves with the edge length):
+    /// nearly parallel unit and 0.8 edges at 3°, gap 0.1, crossing away from their ends.
+    #[test]
+    fn gradient_of_the_length_dependent_parallel_fade() {
+        let gap = 0.1;
+        let (sn, cs) = 3f64.to_radians().sin_cos();
+        let x = [
+            Vector::new(-0.5, 0.0, 0.0),
+            Vector::new(0.5, 0.01, 0.0),
+            Vector::new(-0.4 * cs, -0.4 * sn, 0.03),
+            Vector::new(0.4 * cs, 0.4 * sn, 0.03),
+        ];
+        let ss = segment_segment(x[0], x[1], x[2], x[3]);
+        let (w, g) = edge_pair_weight(x[0], x[1], x[2], x[3], ss.s, ss.t, gap);
+        assert!(w > 0.01 && w < 0.99, "in the fade: {w}");
+        let h = 1e-7;
+        for node in 0..4 {
+            for k in 0..3 {
+                let (mut xp, mut xm) = (x, x);
+                xp[node][k] += h;
+                xm[node][k] -= h;
+                let fd = (weight_of(&xp, gap).unwrap() - weight_of(&xm, gap).unwrap()) / (2.0 * h);
+                assert!(
+                    (fd - g[node][k]).abs() < 1e-5 * (1.0 + fd.abs()),
+                    "node {node} axis {k}: fd {fd} analytic {}",
+                    g[node][k]
+                );
+            }
+        }
+    }
+
+    fn gradient_matches_finite_differences_at(gap: f64) {
         let mut seed = 99u64;
         let mut rnd = || {
             seed = seed
