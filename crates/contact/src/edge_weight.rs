@@ -279,13 +279,19 @@ mod tests {
         ];
         let w = weight_of(&x2, gap).unwrap();
         assert!((w - 0.5).abs() < 1e-12, "{w}");
-        // 30° apart: q = sin²30° = ¼ > q0, weight 1; 10°: q = 0.0302, ψ(0.603).
-        for (deg, want) in [
-            (30.0f64, 1.0),
-            (10.0, {
-                let z = 10f64.to_radians().sin().powi(2) / PARALLEL_Q0;
-                z * z * (3.0 - 2.0 * z)
-            }),
+        // 30° apart: q = sin²30° = ¼ > q0, weight 1; 10°: q = 0.0302, ψ(0.603). Long edges
+        // (gap a tenth of their length): q₀ = (g/L)² = 0.01, so 10° has full weight and 3°
+        // (q = 0.00274) fades to ψ(0.274); with a fixed 13° both would fade, and long edges
+        // crossing at a few degrees would have no pair.
+        let psi_of = |deg: f64, q0: f64| {
+            let z = deg.to_radians().sin().powi(2) / q0;
+            z * z * (3.0 - 2.0 * z)
+        };
+        for (gap, deg, want) in [
+            (gap, 30.0f64, 1.0),
+            (gap, 10.0, psi_of(10.0, PARALLEL_Q0)),
+            (0.1, 10.0, 1.0),
+            (0.1, 3.0, psi_of(3.0, 0.01)),
         ] {
             let (sn, cs) = deg.to_radians().sin_cos();
             let y = [
@@ -295,31 +301,7 @@ mod tests {
                 Vector::new(0.5 * cs, 0.5 * sn, 0.05),
             ];
             let w = weight_of(&y, gap).unwrap();
-            assert!((w - want).abs() < 1e-12, "{deg}°: {w} vs {want}");
-        }
-        // Long edges (gap a tenth of their length): q₀ = (g/L)² = 0.01, so 10° (q = 0.0302)
-        // has full weight and 3° (q = 0.00274) fades to ψ(0.274); with a fixed 13° both
-        // would fade, and long edges crossing at a few degrees would have no pair.
-        let gap = 0.1;
-        for (deg, want) in [
-            (10.0f64, 1.0),
-            (3.0, {
-                let z = 3f64.to_radians().sin().powi(2) / 0.01;
-                z * z * (3.0 - 2.0 * z)
-            }),
-        ] {
-            let (sn, cs) = deg.to_radians().sin_cos();
-            let y = [
-                x[0],
-                x[1],
-                Vector::new(-0.5 * cs, -0.5 * sn, 0.05),
-                Vector::new(0.5 * cs, 0.5 * sn, 0.05),
-            ];
-            let w = weight_of(&y, gap).unwrap();
-            assert!(
-                (w - want).abs() < 1e-12,
-                "long edges, {deg}°: {w} vs {want}"
-            );
+            assert!((w - want).abs() < 1e-12, "gap {gap}, {deg}°: {w} vs {want}");
         }
     }
 

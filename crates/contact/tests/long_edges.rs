@@ -7,7 +7,8 @@
 //! their ends (where no vertex pair reaches), had ≈ 0.4% of the pair force and passed
 //! through each other. The fade now acts only below `sin θ = g/L_min`.
 
-use cleft_contact::{ContactOptions, SelfContact, Stiffness};
+mod common;
+use common::forces_once;
 
 /// Two sliver triangles whose long (free) edges, 0.5 m, cross at `deg` in plan at mid-length,
 /// `z` apart; each apex is 1 cm off to its own side and tilted 1 cm away from the other
@@ -31,13 +32,7 @@ fn long_edges_crossing_at_a_few_degrees_are_kept_apart() {
     for deg in [1.0, 2.4, 5.0, 30.0] {
         let z = 0.5 * gap;
         let (pos, tris) = slivers(deg, z);
-        let opts = ContactOptions {
-            stiffness: Stiffness::Constant(k),
-            ..ContactOptions::default()
-        };
-        let mut c = SelfContact::new(pos.len(), &tris, gap, opts).unwrap();
-        let mut f = vec![[0.0; 3]; pos.len()];
-        let s = c.compute(&pos, &mut f).unwrap();
+        let (f, s) = forces_once(&pos, &tris, gap, k);
         assert_eq!(
             (s.vertex_triangle_pairs, s.edge_edge_pairs),
             (0, 1),

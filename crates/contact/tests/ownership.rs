@@ -5,7 +5,7 @@
 
 mod common;
 use cleft_contact::{ContactOptions, SelfContact, Stiffness};
-use common::grid;
+use common::{forces_once, grid};
 
 /// Force on the probe tip, total force on the sheet, energy, pair counts.
 fn press(x: f64, y: f64, z: f64, gap: f64, k: f64) -> ([f64; 3], [f64; 3], f64, (usize, usize)) {
@@ -17,13 +17,7 @@ fn press(x: f64, y: f64, z: f64, gap: f64, k: f64) -> ([f64; 3], [f64; 3], f64, 
     pos.push([x + 0.1, y, 0.5]);
     pos.push([x, y + 0.1, 0.5]);
     tris.push([n, n + 1, n + 2]);
-    let opts = ContactOptions {
-        stiffness: Stiffness::Constant(k),
-        ..ContactOptions::default()
-    };
-    let mut c = SelfContact::new(pos.len(), &tris, gap, opts).unwrap();
-    let mut f = vec![[0.0; 3]; pos.len()];
-    let s = c.compute(&pos, &mut f).unwrap();
+    let (f, s) = forces_once(&pos, &tris, gap, k);
     let mut sheet = [0.0; 3];
     for fi in &f[..n as usize] {
         for d in 0..3 {

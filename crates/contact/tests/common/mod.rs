@@ -91,3 +91,20 @@ pub fn folded_sheet(
 pub fn folded_triangles(n: usize, m: usize) -> usize {
     4 * n * m
 }
+
+/// Contact forces (one evaluation, default options, constant stiffness `k`) and the stats.
+pub fn forces_once(
+    pos: &[P],
+    tris: &[[u32; 3]],
+    gap: f64,
+    k: f64,
+) -> (Vec<P>, cleft_contact::ContactStats) {
+    let opts = cleft_contact::ContactOptions {
+        stiffness: cleft_contact::Stiffness::Constant(k),
+        ..cleft_contact::ContactOptions::default()
+    };
+    let mut c = cleft_contact::SelfContact::new(pos.len(), tris, gap, opts).unwrap();
+    let mut f = vec![[0.0; 3]; pos.len()];
+    let s = c.compute(pos, &mut f).unwrap();
+    (f, s)
+}
