@@ -47,6 +47,8 @@ fn inflate_sector_json_and_files() {
     };
     assert_eq!(v["converged"], serde_json::json!(true));
     assert_eq!(v["n_triangles"].as_u64(), Some(2 * 12 * 2 * 48));
+    assert_eq!(v["contact"], serde_json::json!(false));
+    assert_eq!(v["intersections"], serde_json::json!(0));
     assert!(
         (get("strain_energy_J") / get("strain_energy_hull_check_J") - 1.0).abs() < 1e-6,
         "{v}"
@@ -140,4 +142,34 @@ fn fire_and_kinetic_damping_find_the_same_equilibrium() {
         ((v_fire - v_kd) / v_kd).abs() < 1e-6,
         "V kinetic damping {v_kd}, FIRE {v_fire}"
     );
+}
+
+#[test]
+fn inflate_with_contact_on_gives_the_same_volume() {
+    let f = test48();
+    let run = |contact: &str| {
+        let out = cleft(&[
+            "inflate",
+            &f,
+            "--resolution",
+            "8x2",
+            "--contact",
+            contact,
+            "--json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).expect("JSON")
+    };
+    let (off, on) = (run("off"), run("on"));
+    assert_eq!(on["contact"], serde_json::json!(true));
+    assert_eq!(on["intersections"], serde_json::json!(0));
+    // no pair is ever active in the symmetric inflation: the same relaxation to the bit
+    assert_eq!(on["volume_m3"], off["volume_m3"], "{on} {off}");
+    assert_eq!(on["iterations"], off["iterations"]);
+    let bad = cleft(&["inflate", &f, "--contact", "maybe"]);
+    assert_eq!(bad.status.code(), Some(2));
 }

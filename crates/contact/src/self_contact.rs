@@ -632,9 +632,12 @@ impl SelfContact {
     /// Interpolated, not the smallest of the pair's four nodes (the rule until 2026-12-14):
     /// that one jumped by `k·Δg` in force where a vertex passed onto a neighbouring triangle
     /// (`tests/graded_gaps.rs`). Tried before that: the vertex's own gap alone; on the nasa-b1
-    /// thesis clefting test it ended with 8 intersecting pairs at the top fitting (a vertex
-    /// with a large gap against the fitting's small triangles), which the cap by the
-    /// triangle's interpolated gap avoids.
+    /// thesis clefting test it ended with 8 intersecting pairs at the top fitting, put down
+    /// then to a vertex with a large gap against the fitting's small triangles (hence the cap
+    /// by the triangle's interpolated gap). Every rule had such pairs there (the smallest of
+    /// four 8, then 4; the interpolated one 2): long sliver edges of neighbouring lobes
+    /// crossing at a few degrees, which the parallel fade of edge–edge pairs let through
+    /// until 2026-12-17 (module `edge_weight`), so that attribution is doubtful.
     pub fn set_node_gaps(&mut self, gaps: &[f64]) -> Result<(), ContactError> {
         if gaps.len() != self.n_nodes {
             return Err(ContactError::LengthMismatch {
@@ -1839,7 +1842,7 @@ impl SelfContact {
     pub fn add_stiffness_rows(&self, rows: &mut [f64]) {
         let norm = |f: &P| (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
         let mut add = |nodes: &[u32], f: &[P], energy: f64| {
-            if !(energy > 0.0) {
+            if energy.is_nan() || energy <= 0.0 {
                 return;
             }
             let total: f64 = f.iter().map(norm).sum();

@@ -441,7 +441,7 @@ impl ModelBuilder {
             let det = a11 * a22 - a12 * a21;
             let area = 0.5 * det;
             let scale = edge_len(p1, p2).max(edge_len(p2, p3)).max(edge_len(p3, p1));
-            if !(area > 1e-12 * scale * scale) || !area.is_finite() {
+            if area.is_nan() || area <= 1e-12 * scale * scale || !area.is_finite() {
                 return Err(CoreError::DegenerateTriangle {
                     index: i,
                     nodes,

@@ -97,7 +97,8 @@ impl Inflation {
     /// `height_m`, `extent_m`, `max_radius_m`), the strain energy (total, film, tendon, and
     /// `strain_energy_hull_check_J` of the full hull evaluated from the replicated positions —
     /// `hull_energy`, from [`Inflation::hull_state`]), `equator_tendon_force_N`,
-    /// `cyclic_asymmetry_m`, the triangle counts, `converged`, `iterations`, `wall_s` and the
+    /// `cyclic_asymmetry_m`, the triangle counts, `contact` (on/off), `intersections` (film
+    /// triangle pairs of the full hull at the end), `converged`, `iterations`, `wall_s` and the
     /// per-step table `steps`.
     pub fn summary_json(&self, cfg: &InflateConfig, hull_energy: &StrainEnergy) -> Value {
         let s = &self.summary;
@@ -122,6 +123,8 @@ impl Inflation {
             "cyclic_asymmetry_m": s.cyclic_asymmetry_m,
             "n_triangles": s.n_triangles,
             "n_triangles_solved": s.n_triangles_solved,
+            "contact": s.contact,
+            "intersections": s.intersections,
             "converged": s.converged,
             "iterations": s.iterations,
             "wall_s": s.wall_s,

@@ -139,3 +139,32 @@ fn closed_hull_pressure_has_zero_resultant_and_the_hydrostatic_potential() {
         v * (zmid - zd)
     );
 }
+
+/// `InflateConfig::contact` (`cleft inflate --contact on`): the symmetric inflation folds
+/// nothing, so no contact pair is ever active and the result has the same bits as without;
+/// the summary says contact was on and counts no intersecting film triangles either way.
+#[test]
+fn test48_hull_inflates_the_same_with_contact_on() {
+    let d = test48();
+    let mut cfg = InflateConfig::for_design(&d, Resolution::new(8, 2).unwrap(), Symmetry::FullHull);
+    let off = inflate(&d, &cfg, &mut NoObserver).unwrap();
+    cfg.contact = true;
+    let on = inflate(&d, &cfg, &mut NoObserver).unwrap();
+    let (a, b) = (&off.summary, &on.summary);
+    assert!(a.converged && b.converged);
+    assert!(!a.contact && b.contact);
+    assert_eq!((a.intersections, b.intersections), (0, 0));
+    for st in &b.steps {
+        let c = st
+            .contact
+            .as_ref()
+            .expect("contact statistics of a step with contact");
+        assert_eq!(c.max_active_pairs, 0, "{}: {c:?}", st.name);
+    }
+    assert!(a.steps.iter().all(|s| s.contact.is_none()));
+    assert_eq!(a.iterations, b.iterations);
+    assert_eq!(a.shape.volume_m3.to_bits(), b.shape.volume_m3.to_bits());
+    let json = on.summary_json(&cfg, &b.strain);
+    assert_eq!(json["contact"], true);
+    assert_eq!(json["intersections"], 0);
+}

@@ -192,7 +192,7 @@ fn run_detached(
 /// `_cleft.inflate(...)` → dict with `summary`, the arrays, `tendon_forces`, `files`; see
 /// `cleft.inflate` for the arguments.
 #[pyfunction]
-#[pyo3(signature = (design, resolution, symmetry, dp_bottom, gradient, gravity, hold, pattern, relaxation, out, progress))]
+#[pyo3(signature = (design, resolution, symmetry, dp_bottom, gradient, gravity, hold, pattern, relaxation, contact, out, progress))]
 fn inflate<'py>(
     py: Python<'py>,
     design: &Bound<'py, PyAny>,
@@ -204,6 +204,7 @@ fn inflate<'py>(
     hold: i64,
     pattern: Option<&str>,
     relaxation: &str,
+    contact: bool,
     out: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -217,6 +218,7 @@ fn inflate<'py>(
     let sym = self::symmetry(py, "symmetry", symmetry)?;
     let mut cfg = InflateConfig::for_design(&d, res, sym);
     cfg.relax.algorithm = self::relaxation(py, "relaxation", relaxation)?;
+    cfg.contact = contact;
     if let Some(v) = load_override(py, "dp_bottom", LoadField::DpBottom, dp_bottom)? {
         cfg.dp_bottom = v;
     }

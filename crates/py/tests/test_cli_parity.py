@@ -107,8 +107,9 @@ def test_defaults_are_the_same(cli, tmp_path):
              "--hold", "1"],
             dict(resolution="8x2", dp_bottom=15.0, gradient=0.3, gravity=0.0, hold=1),
         ),
+        (["--resolution", "8x2", "--contact", "on"], dict(resolution="8x2", contact=True)),
     ],
-    ids=["test-48-sector", "test-48-overrides-hold"],
+    ids=["test-48-sector", "test-48-overrides-hold", "test-48-contact-on"],
 )
 def test_inflate_cli_and_python_give_identical_summaries(cli, args, kwargs):
     design = ROOT / "data" / "designs" / "test-48.toml"
@@ -116,6 +117,7 @@ def test_inflate_cli_and_python_give_identical_summaries(cli, args, kwargs):
     b = cleft.inflate(design, **kwargs).summary
     assert_identical(a, b)
     assert b["converged"] and b["volume_m3"] > 0
+    assert b["contact"] == kwargs.get("contact", False) and b["intersections"] == 0
 
 
 def test_cleft_test_cli_and_python_give_identical_summaries(cli, test48_cleft):

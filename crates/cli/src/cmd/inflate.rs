@@ -15,6 +15,7 @@ use cleft_core::observer::{Frame, Observer, Observers};
 use cleft_core::procedure::inflate::{InflateConfig, Symmetry, inflate, prepare};
 use cleft_core::record_observer::{RecordObserver, RecordOptions};
 
+use crate::cmd::cleft_test::OnOff;
 use crate::cmd::design_load::DesignLoadArgs;
 use crate::cmd::relaxation::RelaxationArg;
 use crate::progress::Progress;
@@ -43,6 +44,10 @@ pub struct InflateArgs {
     /// Relaxation algorithm of every step.
     #[arg(long, value_enum, default_value = "kinetic-damping")]
     pub relaxation: RelaxationArg,
+    /// Self-contact of the film (off by default: the symmetric inflation folds nothing; on
+    /// checks that and what it costs).
+    #[arg(long, value_enum, default_value = "off")]
+    pub contact: OnOff,
     /// Output folder (MCAP, VTU). Nothing is written without it.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -63,6 +68,7 @@ pub fn run(a: InflateArgs) -> anyhow::Result<()> {
         .apply_load(&mut cfg.dp_bottom, &mut cfg.gradient, &mut cfg.gravity)?;
     cfg.hold_steps = a.hold;
     cfg.relax.algorithm = a.relaxation.algorithm();
+    cfg.contact = a.contact == OnOff::On;
 
     let mut progress = Progress::new(a.json);
     let mut recorder = match &a.out {
@@ -151,6 +157,11 @@ pub fn run(a: InflateArgs) -> anyhow::Result<()> {
         );
         println!("  largest radius      {:.3} m", s.shape.max_radius_m);
         println!("  tendon force, eq.   {:.2} N", s.equator_tendon_force_n);
+        println!(
+            "  intersections       {} (film triangle pairs of the hull; contact {})",
+            s.intersections,
+            if s.contact { "on" } else { "off" }
+        );
         for st in &s.steps {
             println!(
                 "  step {:<22} {:>8} iterations, residual {:.2e}, V = {:.2} m^3",

@@ -59,6 +59,13 @@ pub struct InflateConfig {
     pub hold_steps: usize,
     /// Model options (fitting mass).
     pub options: BalloonOptions,
+    /// Self-contact of the film in every step (default off). The symmetric inflation folds
+    /// nothing, so no pair becomes active and the result is the same either way; on, it
+    /// checks exactly that and measures what the contact stage costs (docs/PERFORMANCE.md).
+    pub contact: bool,
+    /// With `contact`: each node's gap as a fraction of the smallest reference altitude of
+    /// its triangles (`Simulation::enable_contact_by_altitude`); 0.2, as the clefting test.
+    pub contact_gap_fraction: f64,
 }
 
 impl InflateConfig {
@@ -73,6 +80,8 @@ impl InflateConfig {
             relax: RelaxSettings::default(),
             hold_steps: 0,
             options: BalloonOptions::default(),
+            contact: false,
+            contact_gap_fraction: 0.2,
         }
     }
 }
@@ -120,6 +129,11 @@ pub struct InflateSummary {
     pub n_triangles: usize,
     /// Film triangles actually solved (sector or hull).
     pub n_triangles_solved: usize,
+    /// Self-contact was on.
+    pub contact: bool,
+    /// Intersecting pairs of film triangles of the full hull at the end (the replicated
+    /// hull for a sector run; `contact::count_intersections`).
+    pub intersections: usize,
     /// Every step converged.
     pub converged: bool,
     /// Relaxation iterations over all steps.
@@ -231,6 +245,12 @@ pub fn inflate(
 ) -> Result<Inflation> {
     let t0 = Instant::now();
     let (balloon, mut sim, sector) = prepare(design, cfg)?;
+    if cfg.contact {
+        sim.enable_contact_by_altitude(
+            cfg.contact_gap_fraction,
+            crate::contact::ContactOptions::default(),
+        )?;
+    }
     let pressure = HydrostaticPressure::new(
         &balloon.mesh,
         balloon.bottom,
@@ -268,7 +288,7 @@ pub fn inflate(
                 );
             }
         }
-        let step = Step::quasi_static(name, 1.0, cfg.relax.clone());
+        let step = Step::quasi_static(name, 1.0, cfg.relax.clone()).with_contact(cfg.contact);
         let (report, ok) = match sim.run_step(&step, observer) {
             Ok(r) => (r, true),
             Err(CoreError::NotConverged { residual, .. }) => (
@@ -307,6 +327,12 @@ pub fn inflate(
         .and_then(|f| f.get(mid.min(f.len().saturating_sub(1))))
         .copied()
         .unwrap_or(0.0);
+    let intersections = match &sector {
+        Some(s) => {
+            crate::contact::count_intersections(&s.replicate(&sim.state.x), &s.hull.triangles)
+        }
+        None => crate::contact::count_intersections(&sim.state.x, &balloon.mesh.triangles),
+    };
     let summary = InflateSummary {
         design: design.name.clone(),
         symmetry: cfg.symmetry,
@@ -316,6 +342,8 @@ pub fn inflate(
         cyclic_asymmetry_m: cyclic_asymmetry(&balloon, &sim.state.x),
         n_triangles: cfg.resolution.film_triangles(design.lobes),
         n_triangles_solved: balloon.mesh.triangles.len(),
+        contact: cfg.contact,
+        intersections,
         converged,
         iterations,
         wall_s: t0.elapsed().as_secs_f64(),

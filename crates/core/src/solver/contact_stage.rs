@@ -261,8 +261,8 @@ impl Simulation {
     }
 
     /// Switch self-contact on with a gap per node: `fraction` × the smallest reference
-    /// altitude of the node's film triangles (`contact::gaps_from_altitudes`; a pair keeps
-    /// the smallest gap of its nodes, `SelfContact::set_node_gaps`). Use it on a mesh whose
+    /// altitude of the node's film triangles (`contact::gaps_from_altitudes`; a pair takes
+    /// its gap from its nodes', `SelfContact::set_node_gaps`). Use it on a mesh whose
     /// triangle sizes vary: one gap for all would be set by the smallest triangles (a
     /// balloon's fitting slivers: 1.4 mm on a hull of 20 cm triangles at thesis resolution),
     /// a gap the relaxation's motion and the pressed film get through. `fraction < ½` keeps

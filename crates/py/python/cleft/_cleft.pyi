@@ -39,6 +39,7 @@ def inflate(
     hold: int,
     pattern: Optional[str],
     relaxation: str,
+    contact: bool,
     out: Optional[str],
     progress: _Progress,
 ) -> Dict[str, Any]:

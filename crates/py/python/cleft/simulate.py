@@ -204,6 +204,7 @@ def inflate(
     pattern: Optional[str] = None,
     hold: int = 0,
     relaxation: str = "kinetic-damping",
+    contact: bool = False,
     out: Optional[Union[str, Path]] = None,
     progress: Optional[Progress] = None,
 ) -> InflateResult:
@@ -219,7 +220,10 @@ def inflate(
     lobe between mirror planes, replicated; hundreds of times cheaper) or ``"hull"``.
     ``pattern``: one of the design's alternative lobe patterns. ``relaxation``: the relaxation
     algorithm of every step, ``"kinetic-damping"`` (default) or ``"fire"``, like
-    ``--relaxation``. ``out``: a folder that receives
+    ``--relaxation``. ``contact``: self-contact of the film in every step, like
+    ``--contact on`` (off by default: the symmetric inflation folds nothing; the summary's
+    ``intersections`` counts crossing film triangles of the hull either way). ``out``: a
+    folder that receives
     ``inflate.mcap`` and ``inflate_*.vtu`` + ``inflate.pvd`` of the solved model and, for a
     sector run, ``hull.mcap`` + ``hull_*.vtu`` of the replicated hull. ``progress``: a callback,
     see the module docs.
@@ -239,6 +243,7 @@ def inflate(
         hold,
         pattern,
         relaxation,
+        bool(contact),
         None if out is None else str(out),
         progress,
     )
