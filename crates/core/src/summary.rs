@@ -34,7 +34,8 @@ impl ShearResult {
     /// `stress_measure`, `sigma1_exact_MPa` (the exact tension-field PK2 value of REFERENCE.md for
     /// the isotropic case, `null` otherwise), `sigma2_min_MPa`, the wrinkle angles, the final
     /// `strain_energy_mJ` and `shear_force_N`, the element counts by state, the iterations per
-    /// step, the explicit energy-balance error and `wall_s`; for SF420 also
+    /// step, the explicit energy-balance error, `intersections` (crossing triangle pairs of the
+    /// sheet at the end) and `wall_s`; for SF420 also
     /// `shear_force_end_of_ramp_N`, `test` and `increments`.
     pub fn summary(&self, case: ShearCase<'_>, method: ShearMethod) -> Value {
         let exact = match case {
@@ -58,6 +59,7 @@ impl ShearResult {
             "n_slack": self.n_slack,
             "iterations": self.iterations,
             "energy_balance_error": self.energy_balance_error,
+            "intersections": self.intersections,
             "wall_s": self.wall_s,
         });
         if let ShearCase::Sf420 { test, increments } = case {

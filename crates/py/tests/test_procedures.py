@@ -43,6 +43,8 @@ def test_isotropic_shear_sigma1_matches_tension_field(method):
     assert s["sigma2_min_MPa"] >= -1e-3 * s["sigma1_mid_MPa"]
     # strain energy within the bounds of REFERENCE.md
     assert 195.5 <= s["strain_energy_mJ"] <= 294.7
+    # a sheet in plane shear does not fold onto itself
+    assert s["intersections"] == 0
 
 
 def test_result_arrays():

@@ -485,6 +485,9 @@ pub struct ShearResult {
     pub history: Vec<ShearSample>,
     /// Largest relative energy-balance error of the explicit steps.
     pub energy_balance_error: f64,
+    /// Intersecting pairs of triangles of the sheet at the end
+    /// (`contact::count_intersections`; a sheet in plane shear folds nothing: 0).
+    pub intersections: usize,
     /// Wall time of the solve, s.
     pub wall_s: f64,
 }
@@ -735,6 +738,7 @@ fn measure(
         iterations,
         history,
         energy_balance_error: balance_err,
+        intersections: crate::contact::count_intersections(&sim.state.x, &model.triangles.nodes),
         wall_s,
     }
 }
