@@ -141,7 +141,7 @@ pub fn edge_pair_weight(
     let (c5_1, c5_2) = if first_shorter { (c5, 0.0) } else { (0.0, c5) };
     let x5_d1 = q_d1 / q0 + l1_d1 * c5_1;
     let x5_d2 = q_d2 / q0 + l2_d2 * c5_2;
-    // x1 = s L1, x2 = (1−s) L1, x3 = t L2, x4 = (1−t) L2, x5 = q
+    // x1 = s L1, x2 = (1−s) L1, x3 = t L2, x4 = (1−t) L2, x5 = q/q₀
     let w_d1 = (s_d1 * l1 + l1_d1 * s) * o1
         + (l1_d1 * (1.0 - s) - s_d1 * l1) * o2
         + t_d1 * (l2 * o3 - l2 * o4)
