@@ -137,3 +137,32 @@ fn bad_run_files_exit_with_code_2_naming_the_file() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("junk.mcap"));
 }
+
+/// A run file cut short (what a `.partial` file of a run still writing, or killed, looks like):
+/// `inspect` reads it as far as it is intact, says so, and still counts the intersections of
+/// the last intact frame.
+#[test]
+fn inspect_reads_a_truncated_file_as_far_as_it_is_intact() {
+    let d = tmpdir("truncated");
+    let full = d.join("run.mcap");
+    // Enough frames for several chunks (the chunk size counts uncompressed bytes).
+    write_two_triangles(&full, false, 20_000);
+    let bytes = std::fs::read(&full).unwrap();
+    let cut = d.join("run.mcap.partial");
+    std::fs::write(&cut, &bytes[..bytes.len() * 6 / 10]).unwrap();
+    let v = inspect_json(&cut);
+    assert_eq!(v["truncated"], serde_json::json!(true), "{v}");
+    assert_eq!(v["complete"], serde_json::json!(false));
+    let frames = v["frames"].as_u64().unwrap();
+    assert!(frames > 0 && frames < 20_000, "{frames} frames read");
+    assert_eq!(v["intersections"], serde_json::json!(0));
+    let whole = inspect_json(&full);
+    assert_eq!(whole["truncated"], serde_json::json!(false));
+    assert_eq!(whole["frames"].as_u64(), Some(20_000));
+    // Cut before anything intact: still a clear error with exit code 2.
+    let stub = d.join("stub.mcap.partial");
+    std::fs::write(&stub, &bytes[..64]).unwrap();
+    let out = cleft().arg("inspect").arg(&stub).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -26,6 +26,9 @@ pub struct RunScan {
     pub last_metrics: Option<serde_json::Value>,
     /// Metadata records by name (`cleft.run`, `cleft.summary`).
     pub metadata: BTreeMap<String, BTreeMap<String, String>>,
+    /// The file ends inside a record (a `.partial` file of a run still writing or killed,
+    /// or a cut copy): everything before it was read, the rest is lost.
+    pub truncated: bool,
 }
 
 impl RunScan {
@@ -41,7 +44,9 @@ impl RunScan {
 
 /// Reads the run file at `path`, calling `on_frame(index, frame)` for every exact frame in file
 /// order. The topology message precedes the frames in files this crate writes, so it is
-/// available in the returned scan.
+/// available in the returned scan. A file that ends inside a record after its topology (a run
+/// still writing, or killed) is read as far as it is intact and flagged
+/// [`truncated`](RunScan::truncated); one that breaks off before is an error.
 pub fn scan_run(
     path: impl AsRef<Path>,
     mut on_frame: impl FnMut(usize, &DecodedFrame) -> Result<()>,
@@ -59,7 +64,15 @@ pub fn scan_run(
     let mut scan = RunScan::default();
     let mut last_frame_bytes: Option<Vec<u8>> = None;
     for record in mcap::read::ChunkFlattener::new(&bytes).map_err(mcap_err)? {
-        match record.map_err(mcap_err)? {
+        let record = match record {
+            Ok(r) => r,
+            Err(e) if scan.topology.is_none() => return Err(mcap_err(e)),
+            Err(_) => {
+                scan.truncated = true;
+                break;
+            }
+        };
+        match record {
             mcap::records::Record::Channel(c) => {
                 topics_by_id.insert(c.id, c.topic);
             }

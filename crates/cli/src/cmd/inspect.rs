@@ -68,6 +68,7 @@ pub fn run_inspect(a: InspectArgs) -> anyhow::Result<()> {
     let out = serde_json::json!({
         "file": a.file.display().to_string(),
         "complete": scan.complete(),
+        "truncated": scan.truncated,
         "frames": scan.n_frames,
         "n_nodes": scan.topology.as_ref().map(|t| t.n_nodes),
         "n_triangles": scan.topology.as_ref().map(|t| t.triangles.len()),
@@ -88,6 +89,8 @@ pub fn run_inspect(a: InspectArgs) -> anyhow::Result<()> {
         "complete      {}",
         if scan.complete() {
             "yes"
+        } else if scan.truncated {
+            "no: the file ends inside a record (a run still writing, or killed); read as far as it is intact"
         } else {
             "no (interrupted or unfinished)"
         }
