@@ -104,29 +104,28 @@ fn inflate_bad_input_exits_2() {
     assert_eq!(out.status.code(), Some(2));
 }
 
+/// `cleft inflate ARGS --json`, which must succeed, as JSON.
+fn inflate_json(args: &[&str]) -> serde_json::Value {
+    let mut a = vec!["inflate"];
+    a.extend_from_slice(args);
+    a.push("--json");
+    let out = cleft(&a);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
 #[test]
 fn fire_and_kinetic_damping_find_the_same_equilibrium() {
     // Two different relaxation algorithms stopped at the same relative residual (1e-6) must
     // reach the same equilibrium: the volume agrees far below the residual-limited accuracy of
     // either (1e-6 relative), and each summary names its algorithm.
     let f = test48();
-    let run = |relaxation: &str| {
-        let out = cleft(&[
-            "inflate",
-            &f,
-            "--resolution",
-            "12x2",
-            "--relaxation",
-            relaxation,
-            "--json",
-        ]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
-    };
+    let run =
+        |relaxation: &str| inflate_json(&[&f, "--resolution", "12x2", "--relaxation", relaxation]);
     let (kd, fire) = (run("kinetic-damping"), run("fire"));
     assert_eq!(kd["relaxation"], "kinetic-damping");
     assert_eq!(fire["relaxation"], "fire");
@@ -147,23 +146,7 @@ fn fire_and_kinetic_damping_find_the_same_equilibrium() {
 #[test]
 fn inflate_with_contact_on_gives_the_same_volume() {
     let f = test48();
-    let run = |contact: &str| {
-        let out = cleft(&[
-            "inflate",
-            &f,
-            "--resolution",
-            "8x2",
-            "--contact",
-            contact,
-            "--json",
-        ]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        serde_json::from_slice::<serde_json::Value>(&out.stdout).expect("JSON")
-    };
+    let run = |contact: &str| inflate_json(&[&f, "--resolution", "8x2", "--contact", contact]);
     let (off, on) = (run("off"), run("on"));
     assert_eq!(on["contact"], serde_json::json!(true));
     assert_eq!(on["intersections"], serde_json::json!(0));
