@@ -182,3 +182,41 @@ fn bad_relaxation_exits_2_naming_the_flag() {
         "{stderr}"
     );
 }
+
+#[test]
+fn zero_iteration_caps_exit_2_naming_the_flag() {
+    bad_flag("--max-iterations", "0");
+    bad_flag("--seed-max-iterations", "0");
+}
+
+#[test]
+fn continue_unconverged_seed_runs_the_release_and_says_so() {
+    // A seed capped at 50 iterations misses its tolerance; with --continue-unconverged-seed the
+    // release runs from its shape, the JSON keeps `converged: false` with `seed_converged: false`
+    // and `release_converged: true`, and the command exits 1 (not converged).
+    let o = Command::new(env!("CARGO_BIN_EXE_cleft"))
+        .args([
+            "cleft-test",
+            &design(),
+            "--resolution",
+            "8x2",
+            "--contact",
+            "off",
+            "--seed-max-iterations",
+            "50",
+            "--continue-unconverged-seed",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["converged"], false);
+    assert_eq!(j["seed_converged"], false);
+    assert_eq!(j["release_converged"], true);
+    let steps = j["steps"].as_array().unwrap();
+    let seed = steps.iter().find(|s| s["name"] == "seed cleft").unwrap();
+    assert_eq!(seed["iterations"], 50);
+    assert!(steps.iter().any(|s| s["name"] == "release 1"));
+}

@@ -114,3 +114,41 @@ fn top_fitting_free_vertical_moves_only_along_the_axis_and_held_stays() {
         }
     }
 }
+
+/// A seed that misses its tolerance (cap of 50 iterations) ends the test there by default; with
+/// `continue_unconverged_seed` the release runs from the seed's shape and the summary keeps the
+/// test unconverged while saying that the release itself converged.
+#[test]
+fn an_unconverged_seed_stops_the_test_unless_asked_to_continue() {
+    let d = design();
+    let res = Resolution::new(8, 2).unwrap();
+    for go_on in [false, true] {
+        let mut cfg = CleftTestConfig::for_design(&d, res);
+        cfg.contact = false;
+        cfg.seed_max_iterations = Some(50);
+        cfg.continue_unconverged_seed = go_on;
+        let t = cleft_test(&d, &cfg, &mut NoObserver).unwrap();
+        let s = &t.summary;
+        let seed = s.steps.iter().find(|st| st.name == "seed cleft").unwrap();
+        assert!(!seed.converged && seed.iterations == 50, "{seed:?}");
+        assert!(!s.converged && !s.seed_converged);
+        let releases: Vec<_> = s
+            .steps
+            .iter()
+            .filter(|st| st.name.starts_with("release"))
+            .collect();
+        if go_on {
+            assert!(releases.len() >= 2, "{:#?}", s.steps);
+            assert!(releases.iter().all(|st| st.converged));
+            assert!(s.release_converged);
+            let (a, b) = (
+                releases[releases.len() - 2].volume_m3,
+                releases[releases.len() - 1].volume_m3,
+            );
+            assert!(((b - a) / b).abs() < cfg.volume_tolerance);
+        } else {
+            assert!(releases.is_empty(), "{:#?}", s.steps);
+            assert!(!s.release_converged);
+        }
+    }
+}

@@ -128,7 +128,7 @@ fn tendon_list<'py>(py: Python<'py>, forces: Vec<Vec<f64>>) -> PyResult<Bound<'p
 /// `_cleft.cleft_test(...)` → dict with `summary`, the arrays, `files`; see `cleft.cleft_test`
 /// for the arguments.
 #[pyfunction]
-#[pyo3(signature = (design, resolution, method, dp_bottom, gradient, gravity, start, pattern, raise_to, contact, top_fitting, relaxation, out, progress))]
+#[pyo3(signature = (design, resolution, method, dp_bottom, gradient, gravity, start, pattern, raise_to, contact, top_fitting, relaxation, out, progress, seed_max_iterations=None, continue_unconverged_seed=false))]
 fn cleft_test<'py>(
     py: Python<'py>,
     design: &Bound<'py, PyAny>,
@@ -145,6 +145,8 @@ fn cleft_test<'py>(
     relaxation: &str,
     out: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
+    seed_max_iterations: Option<u64>,
+    continue_unconverged_seed: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut d = convert::design(py, design)?;
     if let Some(p) = pattern {
@@ -181,6 +183,16 @@ fn cleft_test<'py>(
             ));
         }
     };
+    if seed_max_iterations == Some(0) {
+        return Err(errors::input(
+            py,
+            Some("seed_max_iterations"),
+            None,
+            "0 is not an iteration cap; give at least 1 (or None for the default)".into(),
+        ));
+    }
+    cfg.seed_max_iterations = seed_max_iterations;
+    cfg.continue_unconverged_seed = continue_unconverged_seed;
     let mut obs = PyProgress::new(progress);
     let run = py.detach(|| run_detached(&d, &cfg, out.as_deref(), &mut obs));
     if let Some(e) = obs.take_error() {

@@ -355,12 +355,30 @@ def test_cleft_test_vtu_shows_the_out_of_balance_force(test48_cleft):
         ({"raise_to": float("inf")}, "raise_to"),
         ({"resolution": "3x3"}, "resolution"),
         ({"top_fitting": "loose"}, "top_fitting"),
+        ({"seed_max_iterations": 0}, "seed_max_iterations"),
     ],
 )
 def test_cleft_test_bad_input(kwargs, field):
     with pytest.raises(cleft.InputError) as ei:
         cleft.cleft_test(DESIGNS / "test-48.toml", **kwargs)
     assert ei.value.field == field
+
+
+def test_continue_unconverged_seed_runs_the_release_and_still_raises():
+    # the seed capped at 50 iterations misses its tolerance: by default the test stops there;
+    # with continue_unconverged_seed=True the release runs from the seed's shape, and the result
+    # (in the DivergedError, since the test as a whole did not converge) says which part failed
+    kw = dict(resolution="8x2", contact=False, seed_max_iterations=50)
+    for go_on in (False, True):
+        with pytest.raises(cleft.DivergedError) as ei:
+            cleft.cleft_test(DESIGNS / "test-48.toml", continue_unconverged_seed=go_on, **kw)
+        s = ei.value.result.summary
+        names = [st["name"] for st in s["steps"]]
+        seed = next(st for st in s["steps"] if st["name"] == "seed cleft")
+        assert seed["iterations"] == 50 and not seed["converged"]
+        assert not s["converged"] and not s["seed_converged"]
+        assert s["release_converged"] == go_on
+        assert any(n.startswith("release") for n in names) == go_on, names
 
 
 def test_cleft_test_design_dict_error():

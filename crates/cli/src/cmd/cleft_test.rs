@@ -87,6 +87,19 @@ pub struct CleftTestArgs {
     /// Follow-up: after the test, raise Δp_D to this value (Pa) and relax again.
     #[arg(long)]
     pub raise_to: Option<f64>,
+    /// Iteration cap of every quasi-static step, per load increment (default 500 000);
+    /// a step that reaches it is reported as not converged.
+    #[arg(long, value_name = "N")]
+    pub max_iterations: Option<u64>,
+    /// Iteration cap of the seeding step alone (default: the 500 000 of every quasi-static
+    /// step).
+    #[arg(long, value_name = "N")]
+    pub seed_max_iterations: Option<u64>,
+    /// Go on with the release from the shape the seeding step reached when it misses its
+    /// tolerance (the summary keeps `converged: false` and `seed_converged: false`;
+    /// `release_converged` tells how the release went). Without it the test stops there.
+    #[arg(long)]
+    pub continue_unconverged_seed: bool,
     /// Output folder (MCAP, VTU, PNG figures, summary.json). Nothing is written without it.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -109,6 +122,21 @@ pub fn config(a: &CleftTestArgs) -> anyhow::Result<(Design, CleftTestConfig)> {
         MethodArg::Explicit => CleftMethod::Explicit,
     };
     cfg.relax.algorithm = a.relaxation.algorithm();
+    for (flag, cap) in [
+        ("--max-iterations", a.max_iterations),
+        ("--seed-max-iterations", a.seed_max_iterations),
+    ] {
+        if cap == Some(0) {
+            return Err(error::input(format!(
+                "{flag}: 0 is not an iteration cap; give at least 1"
+            )));
+        }
+    }
+    if let Some(n) = a.max_iterations {
+        cfg.relax.max_iterations = n;
+    }
+    cfg.seed_max_iterations = a.seed_max_iterations;
+    cfg.continue_unconverged_seed = a.continue_unconverged_seed;
     cfg.contact = a.contact == OnOff::On;
     cfg.top_fitting = match a.top_fitting {
         TopFittingArg::Held => TopFitting::Held,
@@ -223,6 +251,17 @@ pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
             s.tendon_force_away_n
         );
         println!("  intersections       {}", s.intersections);
+        if !s.seed_converged && s.steps.iter().any(|st| st.name.starts_with("release")) {
+            println!(
+                "  the seeding step did not converge; the release went on from its shape \
+                 (--continue-unconverged-seed): release {}",
+                if s.release_converged {
+                    "converged and settled"
+                } else {
+                    "did not converge"
+                }
+            );
+        }
         if let (Some(v), Some(p)) = (s.raised_v_m3, s.raised_dp_bottom_pa) {
             println!(
                 "  raised to {p} Pa: V = {v:.3} m^3, lobes ingested {:.2}",

@@ -124,6 +124,18 @@ pub struct CleftTestConfig {
     /// fittings (7 mm altitude at thesis resolution) would set 1.4 mm for 20 cm triangles,
     /// and nasa-b1 went through itself (558 intersecting pairs with contact on).
     pub contact_gap_fraction: f64,
+    /// Iteration cap of the seeding step (step 1) alone; `None` (default): `relax.max_iterations`,
+    /// as every other step. The seed only prepares a clefted shape for the release, so a user
+    /// may give it a smaller budget than the steps whose equilibrium is the result.
+    pub seed_max_iterations: Option<u64>,
+    /// Go on with the release (and the follow-up) when the seeding step misses its tolerance,
+    /// from the shape it reached (default `false`: the test stops there, PROCEDURES.md §0
+    /// "reports non-convergence instead of a result"). The summary then says so:
+    /// `converged = false`, `seed_converged = false`, and `release_converged` tells whether the
+    /// release itself reached its tolerance and settled. Meant for a seed that stalls in a
+    /// clefted shape (nasa-b1 with contact on at thesis resolution stalls at a relative residual
+    /// near 2e-3, docs/VALIDATION.md): the outcome of the release is what the test asks.
+    pub continue_unconverged_seed: bool,
 }
 
 impl CleftTestConfig {
@@ -146,6 +158,8 @@ impl CleftTestConfig {
             contact: true,
             top_fitting: TopFitting::Held,
             contact_gap_fraction: 0.2,
+            seed_max_iterations: None,
+            continue_unconverged_seed: false,
         }
     }
 }
@@ -244,6 +258,12 @@ pub struct CleftTestSummary {
     pub top_fitting: TopFitting,
     /// Every step converged.
     pub converged: bool,
+    /// The seeding step reached its tolerance (`false` also when it was never run).
+    pub seed_converged: bool,
+    /// Every release sub-step reached its tolerance and the volume settled (`false` also when
+    /// the release was never run). With [`CleftTestConfig::continue_unconverged_seed`] this can
+    /// hold while `converged` does not.
+    pub release_converged: bool,
     /// Relaxation iterations (or time steps) of the test, symmetric inflation included.
     pub iterations: u64,
     /// Wall time of the whole test, s.
@@ -347,10 +367,17 @@ fn run(
     name: &str,
     cfg: &CleftTestConfig,
     method: CleftMethod,
+    max_iterations: Option<u64>,
     observer: &mut dyn Observer,
 ) -> Result<CleftStepSummary> {
     let step = match method {
-        CleftMethod::QuasiStatic => Step::quasi_static(name, 1.0, cfg.relax.clone()),
+        CleftMethod::QuasiStatic => {
+            let mut relax = cfg.relax.clone();
+            if let Some(n) = max_iterations {
+                relax.max_iterations = n;
+            }
+            Step::quasi_static(name, 1.0, relax)
+        }
         CleftMethod::Explicit => {
             let mut s = Step::explicit(name, cfg.explicit_duration_s, cfg.explicit.clone());
             s.start_at_rest = true;
@@ -424,6 +451,7 @@ pub fn symmetric_start(
             "symmetric: full hull",
             cfg,
             CleftMethod::QuasiStatic,
+            None,
             observer,
         )?);
         return Ok(SymmetricStart {
@@ -440,6 +468,7 @@ pub fn symmetric_start(
         "symmetric: full hull",
         cfg,
         CleftMethod::QuasiStatic,
+        None,
         observer,
     )?;
     iterations += s.iterations;
@@ -654,6 +683,8 @@ pub fn cleft_from_symmetric(
         .collect();
     let mut converged = steps.iter().all(|s| s.converged);
     let mut seed_lateral = 0.0;
+    let mut seed_converged = false;
+    let mut release_converged = false;
     if cfg.contact {
         // The default contact options: only pairs sharing a node are left out. (Leaving out
         // pairs less than three edges apart, `ContactOptions::exclusion_rings = 3`, let the
@@ -687,15 +718,24 @@ pub fn cleft_from_symmetric(
         };
         sim.constraints.fix_all(&patch, &sim.state);
         sim.loads[pressure].load = Box::new(region_two_pressure(b, &sim, cfg, z_f));
-        let s = run(&mut sim, b, "seed cleft", cfg, cfg.method, &mut history)?;
+        let s = run(
+            &mut sim,
+            b,
+            "seed cleft",
+            cfg,
+            cfg.method,
+            cfg.seed_max_iterations,
+            &mut history,
+        )?;
         let p = body_position(&sim, b.bottom);
         seed_lateral = (p[0] - bottom_sym[0]).hypot(p[1] - bottom_sym[1]);
         iterations += s.iterations;
         converged &= s.converged;
+        seed_converged = s.converged;
         steps.push(s);
 
         // Step 2: release, in sub-steps until the volume settles.
-        if converged {
+        if seed_converged || cfg.continue_unconverged_seed {
             sim.constraints.fix_body(b.bottom);
             sim.constraints.release(&patch);
             sim.loads[pressure].load = Box::new(pressure_load(b, cfg.dp_bottom, cfg.gradient));
@@ -708,13 +748,14 @@ pub fn cleft_from_symmetric(
                     &format!("release {k}"),
                     cfg,
                     cfg.method,
+                    None,
                     &mut history,
                 )?;
                 iterations += s.iterations;
-                converged &= s.converged;
+                let step_ok = s.converged;
                 let v = s.volume_m3;
                 steps.push(s);
-                if !converged {
+                if !step_ok {
                     break;
                 }
                 if ((v - v_prev) / v).abs() < cfg.volume_tolerance {
@@ -723,7 +764,9 @@ pub fn cleft_from_symmetric(
                 }
                 v_prev = v;
             }
-            // Every sub-step converged but the volume kept changing: not a settled shape.
+            // A sub-step that missed its tolerance ends the release unsettled; every sub-step
+            // converged but the volume kept changing: not a settled shape either.
+            release_converged = settled;
             converged &= settled;
         }
     }
@@ -787,6 +830,8 @@ pub fn cleft_from_symmetric(
         contact: cfg.contact,
         top_fitting: cfg.top_fitting,
         converged,
+        seed_converged,
+        release_converged,
         iterations,
         wall_s: 0.0,
         raised_v_m3: None,
@@ -796,7 +841,8 @@ pub fn cleft_from_symmetric(
     };
 
     // Follow-up: raise the pressure and relax again.
-    if let (Some(dp), true) = (cfg.raise_dp_bottom, converged) {
+    // (after an unconverged seed the user asked to go on with, a settled release suffices)
+    if let (Some(dp), true) = (cfg.raise_dp_bottom, release_converged) {
         sim.loads[pressure].load = Box::new(pressure_load(b, dp, cfg.gradient));
         let s = run(
             &mut sim,
@@ -804,6 +850,7 @@ pub fn cleft_from_symmetric(
             &format!("raise to {dp} Pa"),
             cfg,
             cfg.method,
+            None,
             &mut history,
         )?;
         summary.iterations += s.iterations;

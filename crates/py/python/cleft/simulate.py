@@ -331,6 +331,8 @@ def cleft_test(
     contact: bool = True,
     top_fitting: str = "held",
     relaxation: str = "kinetic-damping",
+    seed_max_iterations: Optional[int] = None,
+    continue_unconverged_seed: bool = False,
     out: Optional[Union[str, Path]] = None,
     progress: Optional[Progress] = None,
 ) -> CleftTestResult:
@@ -351,6 +353,11 @@ def cleft_test(
     design's ``fittings.mass_kg`` (default 0). ``out``: a folder that receives
     ``cleft-test.mcap``, ``cleft-test_*.vtu`` + ``cleft-test.pvd``, the PNG figures and
     ``summary.json``. ``progress``: a callback, see the module docs.
+    ``seed_max_iterations``: iteration cap of the seeding step alone (``--seed-max-iterations``;
+    default the 500 000 of every step). ``continue_unconverged_seed``: go on with the release
+    from the shape an unconverged seeding step reached (``--continue-unconverged-seed``); the
+    summary's ``converged`` stays ``False`` (so this still raises), ``seed_converged`` and
+    ``release_converged`` say which part missed its tolerance.
 
     A step that misses its tolerance raises :class:`cleft.DivergedError` (the CLI exits 1); its
     ``result`` attribute holds the :class:`CleftTestResult` reached so far.
@@ -372,6 +379,8 @@ def cleft_test(
         relaxation,
         None if out is None else str(out),
         progress,
+        seed_max_iterations,
+        continue_unconverged_seed,
     )
     files = [Path(p) for p in raw.pop("files")]
     converged = raw.pop("converged")
