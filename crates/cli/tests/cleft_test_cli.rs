@@ -184,6 +184,12 @@ fn bad_relaxation_exits_2_naming_the_flag() {
 }
 
 #[test]
+fn bad_contact_rule_exits_2_naming_the_flag() {
+    let stderr = bad_flag("--contact-rule", "nearest");
+    assert!(stderr.contains("inclusion-exclusion"), "{stderr}");
+}
+
+#[test]
 fn zero_iteration_caps_exit_2_naming_the_flag() {
     bad_flag("--max-iterations", "0");
     bad_flag("--seed-max-iterations", "0");

@@ -59,6 +59,6 @@ pub use gap::gaps_from_altitudes;
 pub use intersect::{
     count_intersections, degenerate_triangles, intersections, triangles_intersect,
 };
-pub use options::{ContactOptions, Stiffness};
+pub use options::{ContactOptions, Stiffness, VertexRule};
 pub use self_contact::{CandidatePairs, ContactStats, SelfContact};
 pub use topology::validate_mesh;

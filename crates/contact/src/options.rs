@@ -108,6 +108,26 @@ pub struct ContactOptions {
     /// just the same, and the gathered hull passed through itself (463 intersecting pairs,
     /// 460 of them less than three edges apart), so the clefting test keeps 1.
     pub exclusion_rings: u8,
+    /// How a vertex's pairs with the film near it are counted; default
+    /// [`VertexRule::Ownership`].
+    pub vertex_rule: VertexRule,
+}
+
+/// How the vertex–triangle pairs of one vertex are combined (module docs of
+/// `self_contact.rs`, "Feature ownership" and "Inclusion–exclusion").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum VertexRule {
+    /// One pair per owned feature (face, edge or node whose Voronoi region holds the vertex):
+    /// exact on flat and convex film; where the vertex leaves one face of a concave crease the
+    /// energy jumps by `½k(g − d)²`.
+    #[default]
+    Ownership,
+    /// Every face, edge and node within the gap contributes `φ(d) = ½k(g − d)²` with the weight
+    /// of an Euler-characteristic count (faces +1, an edge `−(n_e − 1)`, a node
+    /// `1 − n_T + Σ(n_e − 1)`, `n` the active triangles through it): once on flat and convex
+    /// film wherever the closest point lies, continuous (C¹) everywhere, concave creases
+    /// included, since every term is.
+    InclusionExclusion,
 }
 
 impl Default for ContactOptions {
@@ -122,6 +142,7 @@ impl Default for ContactOptions {
             vertex_triangle: true,
             edge_edge: true,
             exclusion_rings: 1,
+            vertex_rule: VertexRule::Ownership,
         }
     }
 }

@@ -90,7 +90,7 @@ use crate::edge_weight::{
     edge_pair_weight, normal,
 };
 use crate::intersect::exact_box;
-use crate::options::{ContactOptions, Stiffness};
+use crate::options::{ContactOptions, Stiffness, VertexRule};
 use crate::topology::{Masks, masks, triangle_edges, unique_edges, validate_mesh};
 
 type P = [f64; 3];
@@ -209,7 +209,7 @@ struct EeCand {
 type VtChunkItem<'a> = (
     (
         (&'a mut Vec<VtCand>, &'a Vec<(u32, f64)>),
-        (&'a mut Vec<Active>, &'a mut Vec<Cls>),
+        (&'a mut Vec<Active>, &'a mut VtScratch),
     ),
     (&'a f64, &'a mut bool),
 );
@@ -403,7 +403,12 @@ pub struct SelfContact {
     ee_chunks: Vec<Vec<EeCand>>,
     act_chunks: Vec<Vec<Active>>,
     ee_act_chunks: Vec<Vec<ActiveEe>>,
-    cls_chunks: Vec<Vec<Cls>>,
+    cls_chunks: Vec<VtScratch>,
+    /// Inclusion–exclusion weights ([`VertexRule::InclusionExclusion`]) of every edge,
+    /// `−(n_e − 1)`, and every node, `1 − n_T + Σ_{e∋n}(n_e − 1)`, counting active triangles;
+    /// from [`ie_weights`] whenever the masks change.
+    ie_edge_w: Vec<f64>,
+    ie_node_w: Vec<f64>,
     /// Per-edge: its second face runs through it in the same direction as the first.
     edge_flip: Vec<bool>,
     /// Each node's neighbours (joined by an edge), sorted: `nbr[nbr_start[i]..nbr_start[i+1]]`
@@ -564,6 +569,8 @@ impl SelfContact {
             act_chunks: Vec::new(),
             ee_act_chunks: Vec::new(),
             cls_chunks: Vec::new(),
+            ie_edge_w: Vec::new(),
+            ie_node_w: Vec::new(),
             edge_flip,
             nbr_start,
             nbr,
@@ -599,6 +606,7 @@ impl SelfContact {
             s.node_k.fill(k);
         }
         s.refresh_law();
+        s.refresh_ie_weights();
         Ok(s)
     }
 
@@ -801,7 +809,13 @@ impl SelfContact {
             &self.tri_active,
             &self.node_excluded,
         );
+        self.refresh_ie_weights();
         self.list_valid = false;
+    }
+
+    fn refresh_ie_weights(&mut self) {
+        (self.ie_edge_w, self.ie_node_w) =
+            ie_weights(self.n_nodes, &self.edges, &self.edge_tris, &self.tri_active);
     }
 
     /// Forces the broad phase at the next step (e.g. after positions were reset).
@@ -1575,7 +1589,7 @@ impl SelfContact {
             self.act_chunks.resize_with(nvt, Vec::new);
         }
         if self.cls_chunks.len() < nvt {
-            self.cls_chunks.resize_with(nvt, Vec::new);
+            self.cls_chunks.resize_with(nvt, VtScratch::default);
         }
         let act_vt = &mut self.act_chunks[..nvt];
         let tris = &self.triangles;
@@ -1584,6 +1598,8 @@ impl SelfContact {
         let node_k = &self.node_k;
         let node_law = &self.node_law;
         let edge_gap = &self.edge_gap;
+        let ie = (self.opts.vertex_rule == VertexRule::InclusionExclusion)
+            .then_some((self.ie_edge_w.as_slice(), self.ie_node_w.as_slice()));
         let x = |i: u32| Vector::from_array(positions[i as usize]);
         // Unit normals of this step (computed with the bends when edge–edge pairs are on).
         let normals = (self.bends_full && self.tri_normal.len() == tris.len())
@@ -1655,10 +1671,26 @@ impl SelfContact {
                         g0 = g1;
                         continue;
                     }
+                    if let Some((edge_w, node_w)) = ie {
+                        vertex_group_ie(
+                            cands,
+                            &inner[g0..g1],
+                            &mut cls.ids,
+                            out,
+                            &x,
+                            (tris, tri_edges, edges),
+                            node_law,
+                            normals,
+                            reach,
+                            (edge_w, node_w),
+                        );
+                        g0 = g1;
+                        continue;
+                    }
                     vertex_group(
                         cands,
                         &inner[g0..g1],
-                        cls,
+                        &mut cls.cls,
                         out,
                         &x,
                         tris,
@@ -2257,6 +2289,193 @@ fn vertex_group(
             energy: 0.5 * k * pen * pen,
             pen,
         });
+    }
+}
+
+/// Per-chunk scratch of the vertex–triangle narrow phase.
+#[derive(Default)]
+struct VtScratch {
+    /// Classified candidates of one vertex ([`VertexRule::Ownership`]).
+    cls: Vec<Cls>,
+    /// Edge ids and tagged node ids ([`NODE_TAG`]) of one vertex's near triangles
+    /// ([`VertexRule::InclusionExclusion`]).
+    ids: Vec<u32>,
+}
+
+/// Marks a node id among the edge ids of [`VtScratch::ids`].
+const NODE_TAG: u32 = 1 << 31;
+
+/// Inclusion–exclusion weights of edges and nodes ([`VertexRule::InclusionExclusion`]):
+/// with `n_e` the active triangles through edge `e` and `n_T(n)` those through node `n`, an
+/// edge gets `−(n_e − 1)` and a node `1 − n_T(n) + Σ_{e∋n}(n_e − 1)` (edges with `n_e ≥ 1`).
+/// On a manifold film: interior edge −1, free edge 0, interior node +1, node on a free edge 0.
+/// These make `Σ_T φ_T + Σ_e w_e φ_e + Σ_n w_n φ_n` count a point near a flat or convex patch
+/// exactly once: every feature whose closest point is the same point `q` has the same `φ`, and
+/// the weights of the faces, edges and nodes through `q` sum to one (the Euler characteristic
+/// of the star of `q`, a disc). A node on a free edge gets 0 and a free edge 0, so a point
+/// beside the free edge is counted once by the face.
+fn ie_weights(
+    n_nodes: usize,
+    edges: &[[u32; 2]],
+    edge_tris: &[[u32; 2]],
+    tri_active: &[bool],
+) -> (Vec<f64>, Vec<f64>) {
+    let mut edge_w = vec![0.0; edges.len()];
+    // 1 − n_T + Σ(n_e − 1) = 1 − n_T + Σ n_e − (edges through n with n_e ≥ 1); with Σ_{e∋n} n_e
+    // = 2·n_T (each triangle through n has two edges through n): 1 + n_T − edges.
+    let mut tri_count = vec![0.0f64; n_nodes];
+    let mut edge_count = vec![0.0f64; n_nodes];
+    for (e, (nodes, tris)) in edges.iter().zip(edge_tris).enumerate() {
+        let n_e = tris
+            .iter()
+            .filter(|&&t| t != u32::MAX && tri_active[t as usize])
+            .count();
+        if n_e == 0 {
+            continue;
+        }
+        edge_w[e] = -(n_e as f64 - 1.0);
+        for &a in nodes {
+            tri_count[a as usize] += 0.5 * n_e as f64;
+            edge_count[a as usize] += 1.0;
+        }
+    }
+    let node_w = tri_count
+        .iter()
+        .zip(&edge_count)
+        .map(|(&t, &e)| if e > 0.0 { 1.0 + t - e } else { 0.0 })
+        .collect();
+    (edge_w, node_w)
+}
+
+/// One inclusion–exclusion term: a point `p` of vertex `v` near the feature whose closest
+/// point `q = Σ wᵢ xᵢ` (nodes `nodes`, weights `bary`) is at `sep = p − q`, with weight `w`.
+/// Pushes `w·k(g − d)` along `u` on `v` and its reaction on the feature's nodes.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn ie_term(
+    out: &mut Vec<Active>,
+    v: u32,
+    nodes: [u32; 3],
+    bary: [f64; 3],
+    d: f64,
+    u: Vector,
+    w: f64,
+    law: &[[f64; 3]],
+) {
+    let (gap, k) = vt_law(law, v, &nodes, &bary);
+    if d >= gap || u == Vector::ZERO {
+        return;
+    }
+    let pen = gap - d;
+    let f = u * (w * k * pen);
+    let c = [1.0, -bary[0], -bary[1], -bary[2]];
+    out.push(Active {
+        nodes: [v, nodes[0], nodes[1], nodes[2]],
+        f: c.map(|ci| (f * ci).to_array()),
+        energy: w * 0.5 * k * pen * pen,
+        pen: if w > 0.0 { pen } else { 0.0 },
+    });
+}
+
+/// Narrow phase of one vertex's candidates with [`VertexRule::InclusionExclusion`]: a term
+/// for every triangle within the gap, then for every edge and node of those triangles (module
+/// docs). The face term of a vertex over a face's interior is signed along the face normal
+/// with the remembered side, as in [`vertex_group`]; every other term is unsigned.
+#[allow(clippy::too_many_arguments)]
+fn vertex_group_ie(
+    cands: &mut [VtCand],
+    group: &[(u32, f64)],
+    ids: &mut Vec<u32>,
+    out: &mut Vec<Active>,
+    x: &impl Fn(u32) -> Vector,
+    (tris, tri_edges, edges): (&[[u32; 3]], &[[u32; 3]], &[[u32; 2]]),
+    law: &[[f64; 3]],
+    normals: Option<&[Vector]>,
+    reach: f64,
+    (edge_w, node_w): (&[f64], &[f64]),
+) {
+    let v = cands[group[0].0 as usize].v;
+    let p = x(v);
+    ids.clear();
+    for &(gi, d0) in group {
+        let c = &mut cands[gi as usize];
+        if !may_touch(c, d0, reach) {
+            // provably beyond the gap, and so are its edges and nodes
+            continue;
+        }
+        let tri = tris[c.t as usize];
+        let [a, b, cc] = tri.map(x);
+        let pt = point_triangle(p, a, b, cc);
+        let sep = p - pt.closest;
+        let dist2 = sep.length_squared();
+        let g = vt_gap(law, v, &tri, &pt.bary);
+        if dist2 >= g * g {
+            c.side = 0;
+            // its edges and nodes may still be within their own (interpolated) gaps
+            ids.extend(tri_edges[c.t as usize]);
+            ids.extend(tri.map(|n| n | NODE_TAG));
+            continue;
+        }
+        ids.extend(tri_edges[c.t as usize]);
+        ids.extend(tri.map(|n| n | NODE_TAG));
+        let (d, u) = if pt.in_face {
+            let nrm = match normals {
+                Some(n) => n[c.t as usize],
+                None => normal(a, b, cc).0,
+            };
+            let h = nrm.dot(sep);
+            if c.side == 0 && h != 0.0 {
+                c.side = if h > 0.0 { 1 } else { -1 };
+            }
+            let s = if c.side == 0 { 1.0 } else { c.side as f64 };
+            (s * h, nrm * s)
+        } else {
+            if dist2 <= 0.0 {
+                continue;
+            }
+            let dist = dist2.sqrt();
+            (dist, sep / dist)
+        };
+        ie_term(out, v, tri, pt.bary, d, u, 1.0, law);
+    }
+    ids.sort_unstable();
+    ids.dedup();
+    for &id in ids.iter() {
+        if id & NODE_TAG != 0 {
+            let n = id & !NODE_TAG;
+            let w = node_w[n as usize];
+            if w == 0.0 {
+                continue;
+            }
+            let sep = p - x(n);
+            let d2 = sep.length_squared();
+            if d2 <= 0.0 {
+                continue;
+            }
+            let d = d2.sqrt();
+            ie_term(out, v, [n, n, n], [1.0, 0.0, 0.0], d, sep / d, w, law);
+        } else {
+            let w = edge_w[id as usize];
+            if w == 0.0 {
+                continue;
+            }
+            let [na, nb] = edges[id as usize];
+            let (a, b) = (x(na), x(nb));
+            let ab = b - a;
+            let l2 = ab.length_squared();
+            let t = if l2 > 0.0 {
+                ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let sep = p - (a + ab * t);
+            let d2 = sep.length_squared();
+            if d2 <= 0.0 {
+                continue;
+            }
+            let d = d2.sqrt();
+            ie_term(out, v, [na, nb, nb], [1.0 - t, t, 0.0], d, sep / d, w, law);
+        }
     }
 }
 

@@ -128,7 +128,7 @@ fn tendon_list<'py>(py: Python<'py>, forces: Vec<Vec<f64>>) -> PyResult<Bound<'p
 /// `_cleft.cleft_test(...)` → dict with `summary`, the arrays, `files`; see `cleft.cleft_test`
 /// for the arguments.
 #[pyfunction]
-#[pyo3(signature = (design, resolution, method, dp_bottom, gradient, gravity, start, pattern, raise_to, contact, top_fitting, relaxation, out, progress, seed_max_iterations=None, continue_unconverged_seed=false))]
+#[pyo3(signature = (design, resolution, method, dp_bottom, gradient, gravity, start, pattern, raise_to, contact, top_fitting, relaxation, out, progress, seed_max_iterations=None, continue_unconverged_seed=false, contact_rule="ownership"))]
 fn cleft_test<'py>(
     py: Python<'py>,
     design: &Bound<'py, PyAny>,
@@ -147,6 +147,7 @@ fn cleft_test<'py>(
     progress: Option<Py<PyAny>>,
     seed_max_iterations: Option<u64>,
     continue_unconverged_seed: bool,
+    contact_rule: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut d = convert::design(py, design)?;
     if let Some(p) = pattern {
@@ -193,6 +194,20 @@ fn cleft_test<'py>(
     }
     cfg.seed_max_iterations = seed_max_iterations;
     cfg.continue_unconverged_seed = continue_unconverged_seed;
+    cfg.contact_vertex_rule = match contact_rule {
+        "ownership" => cleft_core::contact::VertexRule::Ownership,
+        "inclusion-exclusion" => cleft_core::contact::VertexRule::InclusionExclusion,
+        _ => {
+            return Err(errors::input(
+                py,
+                Some("contact_rule"),
+                None,
+                format!(
+                    "'{contact_rule}' is not a contact rule; use 'ownership' or 'inclusion-exclusion'"
+                ),
+            ));
+        }
+    };
     let mut obs = PyProgress::new(progress);
     let run = py.detach(|| run_detached(&d, &cfg, out.as_deref(), &mut obs));
     if let Some(e) = obs.take_error() {

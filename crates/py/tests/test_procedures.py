@@ -356,6 +356,7 @@ def test_cleft_test_vtu_shows_the_out_of_balance_force(test48_cleft):
         ({"resolution": "3x3"}, "resolution"),
         ({"top_fitting": "loose"}, "top_fitting"),
         ({"seed_max_iterations": 0}, "seed_max_iterations"),
+        ({"contact_rule": "nearest"}, "contact_rule"),
     ],
 )
 def test_cleft_test_bad_input(kwargs, field):

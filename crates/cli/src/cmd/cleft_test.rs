@@ -62,6 +62,15 @@ pub enum TopFittingArg {
     FreeVertical,
 }
 
+/// `--contact-rule`.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum ContactRuleArg {
+    /// One pair per owned feature.
+    Ownership,
+    /// Euler-characteristic weights over faces, edges and nodes.
+    InclusionExclusion,
+}
+
 /// Arguments of `cleft cleft-test`.
 #[derive(Args, Debug)]
 pub struct CleftTestArgs {
@@ -87,6 +96,11 @@ pub struct CleftTestArgs {
     /// Follow-up: after the test, raise Δp_D to this value (Pa) and relax again.
     #[arg(long)]
     pub raise_to: Option<f64>,
+    /// How a contact vertex's pairs with the film near it are combined: one pair per owned
+    /// feature (default), or every face, edge and node within the gap with
+    /// inclusion–exclusion weights (continuous at concave creases).
+    #[arg(long, value_enum, default_value = "ownership")]
+    pub contact_rule: ContactRuleArg,
     /// Iteration cap of every quasi-static step, per load increment (default 500 000);
     /// a step that reaches it is reported as not converged.
     #[arg(long, value_name = "N")]
@@ -137,6 +151,10 @@ pub fn config(a: &CleftTestArgs) -> anyhow::Result<(Design, CleftTestConfig)> {
     }
     cfg.seed_max_iterations = a.seed_max_iterations;
     cfg.continue_unconverged_seed = a.continue_unconverged_seed;
+    cfg.contact_vertex_rule = match a.contact_rule {
+        ContactRuleArg::Ownership => cleft_core::contact::VertexRule::Ownership,
+        ContactRuleArg::InclusionExclusion => cleft_core::contact::VertexRule::InclusionExclusion,
+    };
     cfg.contact = a.contact == OnOff::On;
     cfg.top_fitting = match a.top_fitting {
         TopFittingArg::Held => TopFitting::Held,

@@ -108,3 +108,22 @@ pub fn forces_once(
     let s = c.compute(pos, &mut f).unwrap();
     (f, s)
 }
+
+/// [`forces_once`] with the vertex rule given (constant stiffness `k`).
+pub fn forces_with_rule(
+    pos: &[P],
+    tris: &[[u32; 3]],
+    gap: f64,
+    k: f64,
+    rule: cleft_contact::VertexRule,
+) -> (Vec<P>, cleft_contact::ContactStats) {
+    let opts = cleft_contact::ContactOptions {
+        stiffness: cleft_contact::Stiffness::Constant(k),
+        vertex_rule: rule,
+        ..cleft_contact::ContactOptions::default()
+    };
+    let mut c = cleft_contact::SelfContact::new(pos.len(), tris, gap, opts).unwrap();
+    let mut f = vec![[0.0; 3]; pos.len()];
+    let s = c.compute(pos, &mut f).unwrap();
+    (f, s)
+}

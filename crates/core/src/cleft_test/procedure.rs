@@ -136,6 +136,9 @@ pub struct CleftTestConfig {
     /// clefted shape (nasa-b1 with contact on at thesis resolution stalls at a relative residual
     /// near 2e-3, docs/VALIDATION.md): the outcome of the release is what the test asks.
     pub continue_unconverged_seed: bool,
+    /// How a contact vertex's pairs are combined (`ContactOptions::vertex_rule`); default
+    /// ownership, the rule every documented figure was computed with.
+    pub contact_vertex_rule: crate::contact::VertexRule,
 }
 
 impl CleftTestConfig {
@@ -160,6 +163,7 @@ impl CleftTestConfig {
             contact_gap_fraction: 0.2,
             seed_max_iterations: None,
             continue_unconverged_seed: false,
+            contact_vertex_rule: crate::contact::VertexRule::Ownership,
         }
     }
 }
@@ -254,6 +258,9 @@ pub struct CleftTestSummary {
     pub intersections: usize,
     /// Self-contact was on.
     pub contact: bool,
+    /// How contact vertices' pairs were combined: `"ownership"` or `"inclusion-exclusion"`
+    /// ([`CleftTestConfig::contact_vertex_rule`]).
+    pub contact_rule: &'static str,
     /// How the top fitting was held.
     pub top_fitting: TopFitting,
     /// Every step converged.
@@ -692,7 +699,10 @@ pub fn cleft_from_symmetric(
         // resolution, 460 of them within the excluded rings.)
         sim.enable_contact_by_altitude(
             cfg.contact_gap_fraction,
-            crate::contact::ContactOptions::default(),
+            crate::contact::ContactOptions {
+                vertex_rule: cfg.contact_vertex_rule,
+                ..crate::contact::ContactOptions::default()
+            },
         )?;
     }
 
@@ -828,6 +838,10 @@ pub fn cleft_from_symmetric(
         max_radius_m: sh.max_radius_m,
         intersections,
         contact: cfg.contact,
+        contact_rule: match cfg.contact_vertex_rule {
+            crate::contact::VertexRule::Ownership => "ownership",
+            crate::contact::VertexRule::InclusionExclusion => "inclusion-exclusion",
+        },
         top_fitting: cfg.top_fitting,
         converged,
         seed_converged,

@@ -333,6 +333,7 @@ def cleft_test(
     relaxation: str = "kinetic-damping",
     seed_max_iterations: Optional[int] = None,
     continue_unconverged_seed: bool = False,
+    contact_rule: str = "ownership",
     out: Optional[Union[str, Path]] = None,
     progress: Optional[Progress] = None,
 ) -> CleftTestResult:
@@ -357,7 +358,9 @@ def cleft_test(
     default the 500 000 of every step). ``continue_unconverged_seed``: go on with the release
     from the shape an unconverged seeding step reached (``--continue-unconverged-seed``); the
     summary's ``converged`` stays ``False`` (so this still raises), ``seed_converged`` and
-    ``release_converged`` say which part missed its tolerance.
+    ``release_converged`` say which part missed its tolerance. ``contact_rule``: how a contact
+    vertex's pairs are combined, ``"ownership"`` (default) or ``"inclusion-exclusion"``, like
+    ``--contact-rule``.
 
     A step that misses its tolerance raises :class:`cleft.DivergedError` (the CLI exits 1); its
     ``result`` attribute holds the :class:`CleftTestResult` reached so far.
@@ -381,6 +384,7 @@ def cleft_test(
         progress,
         seed_max_iterations,
         continue_unconverged_seed,
+        contact_rule,
     )
     files = [Path(p) for p in raw.pop("files")]
     converged = raw.pop("converged")
