@@ -55,6 +55,19 @@
 //! where it leaves one face's region that face's pair ends at `d = dist(vertex, crease edge)`
 //! rather than at the gap, a jump of `½k(gap − d)²` in energy.
 //!
+//! # Inclusion–exclusion ([`VertexRule::InclusionExclusion`], `ContactOptions::vertex_rule`)
+//! No ownership: every triangle within the vertex's gap contributes `φ(d) = ½k(g − d)²` with its
+//! own closest point, every edge of those triangles `−(n_e − 1)·φ(d_e)` and every node
+//! `(1 − n_T + Σ_{e∋n}(n_e − 1))·φ(d_n)` (`n` counting active triangles; features containing
+//! the vertex are left out, like the pairs sharing a node). Where several features share the
+//! closest point `q` their `φ` are equal and their weights sum to the Euler characteristic of
+//! `q`'s star, one, so a vertex over flat or convex film is counted once wherever it lands,
+//! free edges included (`tests/inclusion_exclusion.rs`). Each term is C¹ in the positions, so
+//! the energy is C¹ everywhere — at a concave crease too, where it counts between one and two
+//! (`φ_A + φ_B − φ_crease`) instead of jumping — and the forces are its exact gradient (with one
+//! gap and stiffness; with node gaps the law is interpolated at each term's closest point, as
+//! [`vt_law`] does). The face term over a face's interior keeps the remembered side.
+//!
 //! A vertex–vertex contact is seen from both vertices (each is a vertex within the gap of the
 //! other surface), as two offset vertices each over the other's face are.
 //!
