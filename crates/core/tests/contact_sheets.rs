@@ -164,12 +164,17 @@ fn add_pressure(sim: &mut Simulation, tris: &[[u32; 3]]) {
 
 /// Pressure 60 Pa ramped on the upper sheet, quasi-static.
 fn pressed(contact: bool) -> (Simulation, StepReport, f64) {
+    pressed_with(contact, ContactOptions::default())
+}
+
+/// [`pressed`] with the contact options given.
+fn pressed_with(contact: bool, opts: ContactOptions) -> (Simulation, StepReport, f64) {
     let (model, lower, frame, upper_tris) = two_sheets(0.0);
     let mut sim = Simulation::new(model);
     sim.constraints.fix_all(&lower, &sim.state);
     sim.constraints.fix_all(&frame, &sim.state);
     add_pressure(&mut sim, &upper_tris);
-    sim.enable_contact(GAP, ContactOptions::default()).unwrap();
+    sim.enable_contact(GAP, opts).unwrap();
     let step = Step::quasi_static("press", 1.0, relax_settings()).with_contact(contact);
     let report = sim.run_step(&step, &mut NoObserver).unwrap();
     let low = lowest(&sim, &upper_tris);
@@ -211,6 +216,26 @@ fn pressurised_sheet_rests_on_a_fixed_sheet() {
         "{c:?}"
     );
     assert!(on.energies.contact > 0.0 && (on.energies.contact - c.energy).abs() == 0.0);
+}
+
+#[test]
+fn inclusion_exclusion_holds_the_pressed_sheet_where_ownership_does() {
+    // Flat film on flat film: both rules count each pressed vertex once (the
+    // Euler-characteristic weights sum to one wherever its closest point lies), so the sheet
+    // comes to rest at the same height, within the gap, without passing through.
+    let ie = ContactOptions {
+        vertex_rule: cleft_core::contact::VertexRule::InclusionExclusion,
+        ..ContactOptions::default()
+    };
+    let (sim, r, low) = pressed_with(true, ie);
+    assert!(r.converged, "{r:?}");
+    assert_eq!(intersections(&sim), 0);
+    assert!(low > 0.0 && low < GAP, "lowest z {low}");
+    let (_, _, low_own) = pressed(true);
+    assert!(
+        (low - low_own).abs() < 0.02 * GAP,
+        "rest height {low} (inclusion–exclusion) vs {low_own} (ownership)"
+    );
 }
 
 #[test]
