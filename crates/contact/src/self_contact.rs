@@ -2227,11 +2227,8 @@ fn vertex_group(
             continue;
         }
         let tri = tris[c.t as usize];
-        let [a, b, cc] = tri.map(x);
-        let pt = point_triangle(p, a, b, cc);
-        let sep = p - pt.closest;
         // Squared: the root is taken only for a pair that carries a force off the face.
-        let dist2 = sep.length_squared();
+        let (pt, sep, dist2) = closest_on(p, &tri, x);
         // Not within the gap (its gap and stiffness at the closest point: [`vt_law`]): no
         // force, and the side is forgotten, to be taken afresh when the pair comes closer (it
         // cannot cross the face without coming within the gap first). Such a triangle has no
@@ -2264,21 +2261,7 @@ fn vertex_group(
         let tri = tris[c.t as usize];
         let (d, u) = match feature {
             Feature::Far => continue,
-            Feature::Face => {
-                let nrm = match normals {
-                    Some(n) => n[c.t as usize],
-                    None => {
-                        let [a, b, cc] = tri.map(x);
-                        normal(a, b, cc).0
-                    }
-                };
-                let h = nrm.dot(sep);
-                if c.side == 0 && h != 0.0 {
-                    c.side = if h > 0.0 { 1 } else { -1 };
-                }
-                let s = if c.side == 0 { 1.0 } else { c.side as f64 };
-                (s * h, nrm * s)
-            }
+            Feature::Face => sided_face_distance(c, face_normal(normals, c.t, &tri, x), sep),
             Feature::Edge(_) | Feature::Vertex(_) => {
                 // Outside the face region (within the gap): the side is not used; it was
                 // forgotten when the pair was last farther than the gap.
@@ -2303,6 +2286,50 @@ fn vertex_group(
             pen,
         });
     }
+}
+
+/// Closest point of triangle `tri` to `p`: the point, `p − q` and its squared length.
+#[inline]
+fn closest_on(
+    p: Vector,
+    tri: &[u32; 3],
+    x: &impl Fn(u32) -> Vector,
+) -> (PointTriangle, Vector, f64) {
+    let [a, b, c] = tri.map(x);
+    let pt = point_triangle(p, a, b, c);
+    let sep = p - pt.closest;
+    let dist2 = sep.length_squared();
+    (pt, sep, dist2)
+}
+
+/// Unit normal of triangle `t` (this step's, when the bend pass computed them).
+#[inline]
+fn face_normal(
+    normals: Option<&[Vector]>,
+    t: u32,
+    tri: &[u32; 3],
+    x: &impl Fn(u32) -> Vector,
+) -> Vector {
+    match normals {
+        Some(n) => n[t as usize],
+        None => {
+            let [a, b, c] = tri.map(x);
+            normal(a, b, c).0
+        }
+    }
+}
+
+/// A face pair's distance along the normal `nrm` on the side the pair remembers (taken now
+/// when unknown), and the direction it pushes the vertex: negative once the vertex has been
+/// driven through the face, so it is still pushed back to its own side (module docs).
+#[inline]
+fn sided_face_distance(c: &mut VtCand, nrm: Vector, sep: Vector) -> (f64, Vector) {
+    let h = nrm.dot(sep);
+    if c.side == 0 && h != 0.0 {
+        c.side = if h > 0.0 { 1 } else { -1 };
+    }
+    let s = if c.side == 0 { 1.0 } else { c.side as f64 };
+    (s * h, nrm * s)
 }
 
 /// Per-chunk scratch of the vertex–triangle narrow phase.
@@ -2417,31 +2444,17 @@ fn vertex_group_ie(
             continue;
         }
         let tri = tris[c.t as usize];
-        let [a, b, cc] = tri.map(x);
-        let pt = point_triangle(p, a, b, cc);
-        let sep = p - pt.closest;
-        let dist2 = sep.length_squared();
+        let (pt, sep, dist2) = closest_on(p, &tri, x);
+        // its edges and nodes may be within their own (interpolated) gaps even where it is not
+        ids.extend(tri_edges[c.t as usize]);
+        ids.extend(tri.map(|n| n | NODE_TAG));
         let g = vt_gap(law, v, &tri, &pt.bary);
         if dist2 >= g * g {
             c.side = 0;
-            // its edges and nodes may still be within their own (interpolated) gaps
-            ids.extend(tri_edges[c.t as usize]);
-            ids.extend(tri.map(|n| n | NODE_TAG));
             continue;
         }
-        ids.extend(tri_edges[c.t as usize]);
-        ids.extend(tri.map(|n| n | NODE_TAG));
         let (d, u) = if pt.in_face {
-            let nrm = match normals {
-                Some(n) => n[c.t as usize],
-                None => normal(a, b, cc).0,
-            };
-            let h = nrm.dot(sep);
-            if c.side == 0 && h != 0.0 {
-                c.side = if h > 0.0 { 1 } else { -1 };
-            }
-            let s = if c.side == 0 { 1.0 } else { c.side as f64 };
-            (s * h, nrm * s)
+            sided_face_distance(c, face_normal(normals, c.t, &tri, x), sep)
         } else {
             if dist2 <= 0.0 {
                 continue;
