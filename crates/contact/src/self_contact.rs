@@ -2342,6 +2342,9 @@ struct VtScratch {
     ids: Vec<u32>,
 }
 
+/// Triangles, their edge ids and the edges: the topology a vertex group reads.
+type MeshRefs<'a> = (&'a [[u32; 3]], &'a [[u32; 3]], &'a [[u32; 2]]);
+
 /// Marks a node id among the edge ids of [`VtScratch::ids`].
 const NODE_TAG: u32 = 1 << 31;
 
@@ -2428,7 +2431,7 @@ fn vertex_group_ie(
     ids: &mut Vec<u32>,
     out: &mut Vec<Active>,
     x: &impl Fn(u32) -> Vector,
-    (tris, tri_edges, edges): (&[[u32; 3]], &[[u32; 3]], &[[u32; 2]]),
+    (tris, tri_edges, edges): MeshRefs<'_>,
     law: &[[f64; 3]],
     normals: Option<&[Vector]>,
     reach: f64,
