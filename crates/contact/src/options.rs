@@ -130,6 +130,24 @@ pub enum VertexRule {
     InclusionExclusion,
 }
 
+impl VertexRule {
+    /// Every rule.
+    pub const ALL: [VertexRule; 2] = [VertexRule::Ownership, VertexRule::InclusionExclusion];
+
+    /// `"ownership"` or `"inclusion-exclusion"` (the CLI's and Python's spelling).
+    pub fn name(self) -> &'static str {
+        match self {
+            VertexRule::Ownership => "ownership",
+            VertexRule::InclusionExclusion => "inclusion-exclusion",
+        }
+    }
+
+    /// The rule called `name` (see [`VertexRule::name`]), if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|r| r.name() == name)
+    }
+}
+
 impl Default for ContactOptions {
     fn default() -> Self {
         ContactOptions {

@@ -194,20 +194,17 @@ fn cleft_test<'py>(
     }
     cfg.seed_max_iterations = seed_max_iterations;
     cfg.continue_unconverged_seed = continue_unconverged_seed;
-    cfg.contact_vertex_rule = match contact_rule {
-        "ownership" => cleft_core::contact::VertexRule::Ownership,
-        "inclusion-exclusion" => cleft_core::contact::VertexRule::InclusionExclusion,
-        _ => {
-            return Err(errors::input(
+    cfg.contact_vertex_rule =
+        cleft_core::contact::VertexRule::from_name(contact_rule).ok_or_else(|| {
+            errors::input(
                 py,
                 Some("contact_rule"),
                 None,
                 format!(
                     "'{contact_rule}' is not a contact rule; use 'ownership' or 'inclusion-exclusion'"
                 ),
-            ));
-        }
-    };
+            )
+        })?;
     let mut obs = PyProgress::new(progress);
     let run = py.detach(|| run_detached(&d, &cfg, out.as_deref(), &mut obs));
     if let Some(e) = obs.take_error() {

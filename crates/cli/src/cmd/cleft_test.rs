@@ -71,6 +71,18 @@ pub enum ContactRuleArg {
     InclusionExclusion,
 }
 
+impl ContactRuleArg {
+    /// The contact crate's rule.
+    pub fn rule(self) -> cleft_core::contact::VertexRule {
+        match self {
+            ContactRuleArg::Ownership => cleft_core::contact::VertexRule::Ownership,
+            ContactRuleArg::InclusionExclusion => {
+                cleft_core::contact::VertexRule::InclusionExclusion
+            }
+        }
+    }
+}
+
 /// Arguments of `cleft cleft-test`.
 #[derive(Args, Debug)]
 pub struct CleftTestArgs {
@@ -151,10 +163,7 @@ pub fn config(a: &CleftTestArgs) -> anyhow::Result<(Design, CleftTestConfig)> {
     }
     cfg.seed_max_iterations = a.seed_max_iterations;
     cfg.continue_unconverged_seed = a.continue_unconverged_seed;
-    cfg.contact_vertex_rule = match a.contact_rule {
-        ContactRuleArg::Ownership => cleft_core::contact::VertexRule::Ownership,
-        ContactRuleArg::InclusionExclusion => cleft_core::contact::VertexRule::InclusionExclusion,
-    };
+    cfg.contact_vertex_rule = a.contact_rule.rule();
     cfg.contact = a.contact == OnOff::On;
     cfg.top_fitting = match a.top_fitting {
         TopFittingArg::Held => TopFitting::Held,
@@ -332,4 +341,22 @@ fn write_end_states(
     }
     series.finish()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod contact_rule_tests {
+    use super::ContactRuleArg;
+    use clap::ValueEnum;
+
+    #[test]
+    fn flag_values_are_the_contact_crate_names() {
+        for a in ContactRuleArg::value_variants() {
+            let flag = a.to_possible_value().unwrap();
+            assert_eq!(flag.get_name(), a.rule().name());
+        }
+        assert_eq!(
+            ContactRuleArg::value_variants().len(),
+            cleft_core::contact::VertexRule::ALL.len()
+        );
+    }
 }

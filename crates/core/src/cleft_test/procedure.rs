@@ -838,10 +838,7 @@ pub fn cleft_from_symmetric(
         max_radius_m: sh.max_radius_m,
         intersections,
         contact: cfg.contact,
-        contact_rule: match cfg.contact_vertex_rule {
-            crate::contact::VertexRule::Ownership => "ownership",
-            crate::contact::VertexRule::InclusionExclusion => "inclusion-exclusion",
-        },
+        contact_rule: cfg.contact_vertex_rule.name(),
         top_fitting: cfg.top_fitting,
         converged,
         seed_converged,
