@@ -43,8 +43,26 @@
 //! all (their vertex–face pairs hold them), creases and free edges crossing each other have
 //! full ones.
 //!
-//! The pair energy is `w·b(E)·b(F)·½k(g−d)²` and its force the exact gradient, including
-//! `−½k(g−d)²∇(w b b)` (a bend weight depends on the four nodes of its edge's two faces).
+//! The pair energy is `w·b(E)·b(F)·½k(g−d)²`, its force the exact gradient at fixed bend
+//! weights (including `−½k(g−d)² b b ∇w`).
+//!
+//! *Frozen bend weights.* The bend weights are computed in a bend pass and held until some
+//! node has moved `BEND_REFRESH` (0.1) × its gap from where it was then
+//! (`crate::self_contact`), a rule of the motion alone, so the forces do not depend on the
+//! Verlet lists; between passes the energy is that of fixed weights and the forces are its
+//! exact gradient. Until 2026-12-17 the weights followed every step and the force included
+//! `−½k(g−d)² w ∇(b b)` on the corners of the edges' faces. For a long edge between narrow
+//! faces that term is far stiffer than the penalty: the rise `(L/2)·sin(β/2)` moves
+//! `L/(4h)` times faster than the faces' corners (a corner moved by `δ` turns its face by
+//! `δ/h`), so across the ramp of `b` (0.3 g of rise) the weight goes from 0 to 1 within
+//! `1.2 h g/L` of corner motion and the term's stiffness is about
+//! `½k(g−d)²·6(L/(1.2 h g))²`. On nasa-b1's gathered crease (coarse mesh: 1.02 m meridional
+//! edges, faces 2.5 cm wide, gap 4 cm, 4 mm into it) that was ~1e5 N/m against a penalty of
+//! 3e3 and a fictitious mass of 1.5e4: one crease node received 1–8 N per pair from it,
+//! switched on and off every few iterations as it moved 0.1 mm, carried 94% of the kinetic
+//! energy and kept the relaxation from converging (`tests/frozen_bends.rs`). Frozen, a
+//! weight changes only at a pass, by what the geometry then gives: a step of
+//! `Δb·k(g−d)` in the pair's force, once per 0.1 gap of motion, none at rest.
 
 use parry3d_f64::math::Vector;
 
@@ -204,47 +222,6 @@ pub fn normal(a: Vector, b: Vector, c: Vector) -> (Vector, f64) {
     }
 }
 
-/// Bend weight of the edge shared by faces `t1`, `t2` (corner positions), the edge being
-/// corners `e_local[0] → e_local[1]` of `t1`, and its gradient with respect to the corners of
-/// `t1` and of `t2` (the edge-length part is put on `t1`'s edge corners).
-pub fn bend_weight_gradient(
-    t1: [Vector; 3],
-    t2: [Vector; 3],
-    e_local: [usize; 2],
-    flip: bool,
-    gap: f64,
-) -> (f64, [[Vector; 3]; 2]) {
-    let e = [t1[e_local[0]], t1[e_local[1]]];
-    let sg = if flip { -1.0 } else { 1.0 };
-    let (n1, l1) = normal(t1[0], t1[1], t1[2]);
-    let (n2, l2) = normal(t2[0], t2[1], t2[2]);
-    let dot = n1.dot(n2);
-    let c = 1.0 - sg * dot;
-    let d = e[1] - e[0];
-    let len = d.length();
-    let h = (0.5 * c.max(0.0)).sqrt();
-    let (w, g) = rise_psi(0.5 * len * h, gap);
-    let mut out = [[Vector::ZERO; 3]; 2];
-    if g == 0.0 || l1 == 0.0 || l2 == 0.0 || h == 0.0 || len == 0.0 {
-        return (w, out);
-    }
-    // ρ = (L/2) h, h = √(c/2): ∂ρ = (h/2) ∂L + (L/2)/(4h) ∂c; ∂c = −sg ∂(n1·n2);
-    // ∂(n1·n2)/∂N1 = (n2 − (n1·n2) n1)/|N1|, N1 = (b−a)×(c−a):
-    // ∂(N·P)/∂b = (c−a)×P, ∂/∂c = P×(b−a), ∂/∂a = −(both).
-    let k_c = -sg * g * (0.5 * len) / (4.0 * h);
-    let corner = |t: [Vector; 3], p: Vector| {
-        let gb = (t[2] - t[0]).cross(p);
-        let gc = p.cross(t[1] - t[0]);
-        [-(gb + gc), gb, gc]
-    };
-    out[0] = corner(t1, (n2 - n1 * dot) * (k_c / l1));
-    out[1] = corner(t2, (n1 - n2 * dot) * (k_c / l2));
-    let dl = d / len * (g * 0.5 * h);
-    out[0][e_local[0]] -= dl;
-    out[0][e_local[1]] += dl;
-    (w, out)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -306,7 +283,7 @@ mod tests {
     }
 
     #[test]
-    fn bend_weight_and_its_gradient() {
+    fn bend_weight_ramps_with_the_rise() {
         // Two faces on the edge (0,0,0)–(1,0,0), the second folded by β about it; gap 0.1:
         // rise ρ = ½ sin(β/2); weight ψ((ρ/0.1 − 0.2)/0.3): 0 up to β = 2 asin(0.04) = 4.6°,
         // 1 from β = 2 asin(0.1) = 11.5° on.
@@ -325,8 +302,10 @@ mod tests {
             ];
             (t1, t2)
         };
-        let w =
-            |t1: [Vector; 3], t2: [Vector; 3]| bend_weight_gradient(t1, t2, [0, 1], false, gap).0;
+        let n = |t: [Vector; 3]| normal(t[0], t[1], t[2]).0;
+        let w = |t1: [Vector; 3], t2: [Vector; 3]| {
+            bend_weight_of(rise(bend(n(t1), n(t2), false), 1.0), gap)
+        };
         for (beta, want) in [(0.0, 0.0), (4.5, 0.0), (12.0, 1.0), (90.0, 1.0)] {
             let (a, b) = face(beta);
             assert_eq!(w(a, b), want, "{beta}°");
@@ -334,46 +313,8 @@ mod tests {
         let (a, b) = face(8.0);
         let x = (0.5 * 4f64.to_radians().sin() / gap - 0.2) / 0.3;
         assert!((w(a, b) - x * x * (3.0 - 2.0 * x)).abs() < 1e-12);
-        let n = |t: [Vector; 3]| normal(t[0], t[1], t[2]).0;
         let c = bend(n(a), n(b), false);
         assert!((c - (1.0 - 8f64.to_radians().cos())).abs() < 1e-14);
-        assert!((bend_weight_of(rise(c, 1.0), gap) - w(a, b)).abs() < 1e-14);
-        // Gradient against central differences at 8° with a longer edge (length part).
-        let (mut a, mut b) = face(8.0);
-        a[1].x = 1.1;
-        b[0].x = 1.1;
-        let g = bend_weight_gradient(a, b, [0, 1], false, gap).1;
-        let h = 1e-7;
-        for corner in 0..3 {
-            for k in 0..3 {
-                // Move a corner of t2 alone, or a corner of t1 together with its copy in t2.
-                for f in 0..2 {
-                    let (mut ap, mut bp, mut am, mut bm) = (a, b, a, b);
-                    let want = if f == 0 {
-                        ap[corner][k] += h;
-                        am[corner][k] -= h;
-                        // shared nodes: t1[0] = t2[1], t1[1] = t2[0]
-                        let mut gsum = g[0][corner][k];
-                        if corner < 2 {
-                            let other = 1 - corner;
-                            bp[other][k] += h;
-                            bm[other][k] -= h;
-                            gsum += g[1][other][k];
-                        }
-                        gsum
-                    } else {
-                        if corner < 2 {
-                            continue;
-                        }
-                        bp[corner][k] += h;
-                        bm[corner][k] -= h;
-                        g[1][corner][k]
-                    };
-                    let fd = (w(ap, bp) - w(am, bm)) / (2.0 * h);
-                    assert!((fd - want).abs() < 1e-6, "{f} {corner} {k}: {fd} vs {want}");
-                }
-            }
-        }
     }
 
     #[test]

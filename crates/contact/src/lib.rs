@@ -60,5 +60,5 @@ pub use intersect::{
     count_intersections, degenerate_triangles, intersections, triangles_intersect,
 };
 pub use options::{ContactOptions, Stiffness, VertexRule};
-pub use self_contact::{CandidatePairs, ContactStats, SelfContact};
+pub use self_contact::{BEND_REFRESH, CandidatePairs, ContactStats, SelfContact};
 pub use topology::validate_mesh;

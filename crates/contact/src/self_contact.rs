@@ -4,12 +4,12 @@
 //! 1. *Skin check* (O(n)): the largest displacement of any node since the candidate list was
 //!    built. While it is ≤ `margin`, the list is still complete (Verlet list) and the broad
 //!    phase is skipped — the common case of a relaxation. With edge–edge pairs on, the edges'
-//!    bend weights are refreshed too (triangle normals, then one dot product per edge); an
-//!    edge that has become bent since the list was built joins the edge–edge list (queried
-//!    and inserted into the edge tree at the positions of the last build, no new broad phase).
-//!    The bends are computed for all edges only before a list build (or when many edges are
-//!    not eligible); between builds only the edges not eligible are watched, and the narrow
-//!    phase computes the bend of an edge where a pair needs it. The margin adapts
+//!    bend weights are refreshed (a bend pass: triangle normals, then one dot product per
+//!    edge) when some node has moved [`BEND_REFRESH`] × its gap since the last pass, and
+//!    frozen in between ([`crate::edge_weight`], "frozen bend weights"); an edge that has
+//!    become bent since the list was built joins the edge–edge list (queried and inserted
+//!    into the edge tree at the positions of the last build, no new broad phase). The
+//!    margin adapts
 //!    (`ContactOptions::adaptive_margin`, [`SelfContact::compute`]'s `adapt_margin`): doubled
 //!    while the amortised build work exceeds the step work and the list is sparse, up to a
 //!    quarter of the median triangle altitude; halved when the list is crowded or the inner
@@ -21,8 +21,8 @@
 //!    the force model (a ridge of such an edge can let another edge slip between its
 //!    vertices), so the broad phase keeps them all; what keeps it cheap is that the list is
 //!    built rarely (adaptive margin), that edges which join between builds are merged in
-//!    without a new broad phase and stay eligible afterwards, and that the per-step bend pass
-//!    runs only over the few edges that are not eligible.
+//!    without a new broad phase and stay eligible afterwards, and that the bend pass runs
+//!    only after a tenth of a gap of motion.
 //! 2. *Broad phase* (only when the skin is exceeded or after a topology/mask change):
 //!    triangle boxes fattened by `r = gap + 2·margin` (`gap` the largest pair gap) are written into a
 //!    parry BVH (`insert_or_update_batch_partially_parallel` + `refit_parallel`, or a rebuild
@@ -99,8 +99,7 @@ use crate::distance::{
     segment_segment_lower_bound,
 };
 use crate::edge_weight::{
-    RISE_ELIGIBLE, RISE_FULL, RISE_MIN, bend, bend_weight_gradient, bend_weight_of,
-    edge_pair_weight, normal,
+    RISE_ELIGIBLE, RISE_FULL, RISE_MIN, bend, bend_weight_of, edge_pair_weight, normal,
 };
 use crate::intersect::exact_box;
 use crate::options::{ContactOptions, Stiffness, VertexRule};
@@ -148,6 +147,18 @@ const MARGIN_CAP_ALTITUDE: f64 = 0.25;
 /// loaded machine (measured ≈ 0.1 ms per step on the nasa-b1 clefting test, 4 800 nodes).
 const SKIN_SEQUENTIAL_BELOW: usize = 16 * CHUNK;
 
+/// Bend passes run when some node has moved this fraction of its own gap since the last one;
+/// in between, the bend weights of the edges are frozen ([`crate::edge_weight`], "frozen
+/// bend weights"). 0.1: half of [`RISE_MIN`], so an edge whose two faces' nodes move by
+/// less than that changes its rise by a fraction of the ramp of a well-shaped mesh; cheap
+/// (one pass over the triangles and edges, where every step watched the edges not eligible
+/// before).
+pub const BEND_REFRESH: f64 = 0.1;
+
+/// One chunk of the skin check: positions, positions at the last list build and at the last
+/// inner refresh; positions at the last bend pass and the node gaps.
+type SkinChunk<'a> = (((&'a [P], &'a [P]), &'a [P]), (&'a [P], &'a [f64]));
+
 /// `for_each` over the sequential or the parallel form of the same iterator (same items).
 macro_rules! for_each_split {
     ($small:expr, $seq:expr, $par:expr, $body:expr) => {{
@@ -189,6 +200,10 @@ pub struct ContactStats {
     /// Only the edge–edge list was extended this step (an edge became bent since the last
     /// list build).
     pub edge_list_rebuilt: bool,
+    /// The bend weights of the edges were recomputed at this step's positions (a bend pass:
+    /// some node had moved [`BEND_REFRESH`] × its gap since the last one); they hold until
+    /// the next pass.
+    pub bends_refreshed: bool,
     /// Verlet margin of the list in use (m), see [`ContactOptions::adaptive_margin`].
     pub margin: f64,
     /// Time in the skin check and broad phase.
@@ -242,12 +257,12 @@ struct Active {
     pen: f64,
 }
 
-/// One force-carrying edge–edge pair: the four edge nodes, and the corners of the edges'
-/// faces when a bend weight is between 0 and 1 (its gradient); `n` entries used.
+/// One force-carrying edge–edge pair: the four edge nodes (the bend weights are frozen, so
+/// the edges' other face corners get no force); `n` entries used.
 #[derive(Clone, Copy, Debug)]
 struct ActiveEe {
-    nodes: [u32; 16],
-    f: [P; 16],
+    nodes: [u32; 4],
+    f: [P; 4],
     n: u8,
     energy: f64,
     pen: f64,
@@ -443,12 +458,14 @@ pub struct SelfContact {
     /// does not join the list again and again (cost only: an eligible edge that is flat has no
     /// force-carrying pairs).
     edge_sticky: Vec<bool>,
-    /// The edges that are on but not eligible: the only ones whose bend must be watched
-    /// between list builds (an edge of this list that becomes bent joins the edge–edge list).
-    ineligible: Vec<u32>,
-    /// `tri_normal`, `edge_rise2` and `edge_bend` hold this step's values (a full bend pass
-    /// ran); otherwise normals and bend weights are computed where needed.
+    /// `tri_normal` holds this step's normals (the bend pass ran this step); otherwise the
+    /// narrow phase computes the normals it needs.
     bends_full: bool,
+    /// Positions at the last bend pass: `edge_rise2` and `edge_bend` are those of these
+    /// positions until some node has moved [`BEND_REFRESH`] × its gap from them
+    /// ([`crate::edge_weight`], "frozen bend weights").
+    x_bend: Vec<P>,
+    bend_valid: bool,
 
     list_builds: u64,
     bvh_rebuilds: u64,
@@ -592,9 +609,10 @@ impl SelfContact {
             edge_bend: Vec::new(),
             edge_eligible: Vec::new(),
             eligible_edges: Vec::new(),
-            ineligible: Vec::new(),
             edge_sticky: Vec::new(),
             bends_full: false,
+            x_bend: vec![[0.0; 3]; n_nodes],
+            bend_valid: false,
             list_builds: 0,
             bvh_rebuilds: 0,
             margin: options.margin_factor * gap,
@@ -683,6 +701,7 @@ impl SelfContact {
         self.margin = self.opts.margin_factor * self.gap;
         self.list_valid = false;
         self.inner_valid = false;
+        self.bend_valid = false;
         Ok(())
     }
 
@@ -879,31 +898,44 @@ impl SelfContact {
         //    value flags a non-finite position, looked up only then).
         let margin = self.margin;
         let small = n < SKIN_SEQUENTIAL_BELOW;
-        let skin = |((xs, x0s), x1s): ((&[P], &[P]), &[P])| {
-            let (mut m, mut mi) = (0.0f64, 0.0f64);
-            for ((x, x0), x1) in xs.iter().zip(x0s).zip(x1s) {
+        // The third figure: the largest squared displacement since the last bend pass, in
+        // units of BEND_REFRESH × the node's own gap.
+        let skin = |(((xs, x0s), x1s), (xbs, gs)): SkinChunk<'_>| {
+            let (mut m, mut mi, mut mb) = (0.0f64, 0.0f64, 0.0f64);
+            for ((((x, x0), x1), xb), g) in xs.iter().zip(x0s).zip(x1s).zip(xbs).zip(gs) {
                 let d2 = (x[0] - x0[0]).powi(2) + (x[1] - x0[1]).powi(2) + (x[2] - x0[2]).powi(2);
                 let di = (x[0] - x1[0]).powi(2) + (x[1] - x1[1]).powi(2) + (x[2] - x1[2]).powi(2);
+                let db = (x[0] - xb[0]).powi(2) + (x[1] - xb[1]).powi(2) + (x[2] - xb[2]).powi(2);
                 m = if d2.is_finite() {
                     m.max(d2)
                 } else {
                     f64::INFINITY
                 };
                 mi = mi.max(di);
+                mb = mb.max(db / (BEND_REFRESH * g).powi(2));
             }
-            (m, mi)
+            (m, mi, mb)
         };
         // f64::max is associative and commutative: the same result for any split.
-        let max2 = |a: (f64, f64), b: (f64, f64)| (a.0.max(b.0), a.1.max(b.1));
-        let (worst, worst_inner) = if small {
-            skin(((positions, &self.x_ref), &self.x_inner))
+        let max3 =
+            |a: (f64, f64, f64), b: (f64, f64, f64)| (a.0.max(b.0), a.1.max(b.1), a.2.max(b.2));
+        let (worst, worst_inner, worst_bend) = if small {
+            skin((
+                ((positions, &self.x_ref), &self.x_inner),
+                (&self.x_bend, &self.node_gap),
+            ))
         } else {
             positions
                 .par_chunks(CHUNK)
                 .zip(self.x_ref.par_chunks(CHUNK))
                 .zip(self.x_inner.par_chunks(CHUNK))
+                .zip(
+                    self.x_bend
+                        .par_chunks(CHUNK)
+                        .zip(self.node_gap.par_chunks(CHUNK)),
+                )
                 .map(skin)
-                .reduce(|| (0.0, 0.0), max2)
+                .reduce(|| (0.0, 0.0, 0.0), max3)
         };
         if !worst.is_finite()
             && let Some(node) = positions
@@ -912,29 +944,27 @@ impl SelfContact {
         {
             return Err(ContactError::NonFinitePosition { node });
         }
-        // Bend weights of the edges (edge–edge pairs exist only between bent edges): of all
-        // edges before a list build (eligibility) or when many edges are not eligible (a
-        // flat film: one pass with shared triangle normals is cheaper), else only of the
-        // edges not eligible at the last build (on a curved film, few). An edge of those that
-        // is bent now joins the edge–edge list.
+        // Bend weights of the edges (edge–edge pairs exist only between bent edges), frozen
+        // between bend passes: a pass over all edges when some node has moved BEND_REFRESH ×
+        // its gap since the last one (a rule of the motion alone, so the weights, hence the
+        // forces, do not depend on the margins or on when the lists were built). An edge not
+        // eligible at the last build that is bent now joins the edge–edge list.
         let will_build = !self.list_valid || worst > margin * margin;
         let mut ee_stale = false;
         self.bends_full = false;
-        if self.opts.edge_edge {
-            if will_build || 3 * self.ineligible.len() > self.edges.len() {
-                ee_stale = self.update_bends(positions);
-                self.bends_full = true;
-                if ee_stale && !will_build {
-                    let (on, elig, bend) =
-                        (&self.masks.edge_on, &self.edge_eligible, &self.edge_bend);
-                    self.new_edges.clear();
-                    self.new_edges
-                        .extend((0..self.edges.len() as u32).filter(|&e| {
-                            on[e as usize] && !elig[e as usize] && bend[e as usize] > 0.0
-                        }));
-                }
-            } else {
-                ee_stale = self.check_ineligible(positions);
+        if self.opts.edge_edge && (!self.bend_valid || worst_bend > 1.0) {
+            ee_stale = self.update_bends(positions);
+            self.bends_full = true;
+            self.x_bend.copy_from_slice(positions);
+            self.bend_valid = true;
+            stats.bends_refreshed = true;
+            if ee_stale && !will_build {
+                let (on, elig, bend) = (&self.masks.edge_on, &self.edge_eligible, &self.edge_bend);
+                self.new_edges.clear();
+                self.new_edges
+                    .extend((0..self.edges.len() as u32).filter(|&e| {
+                        on[e as usize] && !elig[e as usize] && bend[e as usize] > 0.0
+                    }));
             }
         }
         if will_build {
@@ -1100,8 +1130,6 @@ impl SelfContact {
             self.edge_eligible[a as usize] = true;
             self.edge_sticky[a as usize] = true;
         }
-        let elig = &self.edge_eligible;
-        self.ineligible.retain(|&e| !elig[e as usize]);
         self.merge_new_pairs();
     }
 
@@ -1179,33 +1207,6 @@ impl SelfContact {
             self.ee_inner[k / CHUNK].push(((k % CHUNK) as u32, d));
         }
         self.ee_summaries();
-    }
-
-    /// Bend weights of the edges not eligible at the last list build, each from its own two
-    /// faces; those bent now go to `new_edges`. Returns whether there are any.
-    fn check_ineligible(&mut self, positions: &[P]) -> bool {
-        let tris = &self.triangles;
-        let x = |i: u32| Vector::from_array(positions[i as usize]);
-        let normal_of = |t: u32| {
-            let [a, b, c] = tris[t as usize].map(x);
-            normal(a, b, c).0
-        };
-        self.new_edges.clear();
-        for &e in &self.ineligible {
-            let (_, w) = edge_rise_weight(
-                e as usize,
-                &self.edges,
-                &self.edge_tris,
-                &self.edge_flip,
-                &normal_of,
-                &x,
-                self.edge_gap[e as usize],
-            );
-            if w > 0.0 {
-                self.new_edges.push(e);
-            }
-        }
-        !self.new_edges.is_empty()
     }
 
     /// Unit normals of all triangles, then the rise `ρ` (m; ∞ on a free edge) and the bend
@@ -1404,11 +1405,6 @@ impl SelfContact {
                 .extend((0..edges.len()).map(|e| on[e] && (rho2[e] > r_min2(e) || sticky[e])));
             self.eligible_edges
                 .extend((0..edges.len() as u32).filter(|&e| self.edge_eligible[e as usize]));
-            self.ineligible.clear();
-            self.ineligible.extend(
-                (0..edges.len() as u32)
-                    .filter(|&e| on[e as usize] && !self.edge_eligible[e as usize]),
-            );
         } else {
             self.edge_eligible.resize(edges.len(), false);
         }
@@ -1722,15 +1718,9 @@ impl SelfContact {
         if self.ee_act_chunks.len() < nee {
             self.ee_act_chunks.resize_with(nee, Vec::new);
         }
-        // Bend weights: this step's full pass, or each edge's own from its two faces.
-        let bend = (self.bends_full && self.edge_bend.len() == edges.len())
-            .then_some(self.edge_bend.as_slice());
-        let normal_of = |t: u32| {
-            let [a, b, c] = tris[t as usize].map(x);
-            normal(a, b, c).0
-        };
-        let edge_tris = &self.edge_tris;
-        let edge_flip = &self.edge_flip;
+        // Bend weights of the last bend pass (frozen until the next, see `compute`); an
+        // edge–edge candidate exists only after one (edge–edge pairs on).
+        let bend = &self.edge_bend;
         for_each_split!(
             small,
             self.ee
@@ -1772,24 +1762,7 @@ impl SelfContact {
                     if d >= gap || d <= 0.0 {
                         continue;
                     }
-                    let (be, bf) = match bend {
-                        Some(b) => (b[c.a as usize], b[c.b as usize]),
-                        None => {
-                            let w = |e: u32| {
-                                edge_rise_weight(
-                                    e as usize,
-                                    edges,
-                                    edge_tris,
-                                    edge_flip,
-                                    &normal_of,
-                                    &x,
-                                    edge_gap[e as usize],
-                                )
-                                .1
-                            };
-                            (w(c.a), w(c.b))
-                        }
-                    };
+                    let (be, bf) = (bend[c.a as usize], bend[c.b as usize]);
                     if be == 0.0 || bf == 0.0 {
                         continue;
                     }
@@ -1808,37 +1781,14 @@ impl SelfContact {
                     let fk = u * (wt * k * pen);
                     let bw = [1.0 - ss.s, ss.s, -(1.0 - ss.t), -ss.t];
                     let mut a = ActiveEe {
-                        nodes: [0; 16],
-                        f: [[0.0; 3]; 16],
+                        nodes: [0; 4],
+                        f: [[0.0; 3]; 4],
                         n: 0,
                         energy: wt * phi,
                         pen,
                     };
                     for (i, node) in [e[0], e[1], f[0], f[1]].into_iter().enumerate() {
                         a.push(node, fk * bw[i] - dw[i] * (phi * be * bf));
-                    }
-                    // −φ w₀ b(F) ∇b(E) and −φ w₀ b(E) ∇b(F) on the edges' faces.
-                    for (edge, b_self, b_other) in [(c.a, be, bf), (c.b, bf, be)] {
-                        let [t1, t2] = edge_tris[edge as usize];
-                        if b_self >= 1.0 || t2 == u32::MAX {
-                            continue;
-                        }
-                        let (n1, n2) = (tris[t1 as usize], tris[t2 as usize]);
-                        let [ea, eb] = edges[edge as usize];
-                        let pos_of = |n: u32| n1.iter().position(|&m| m == n).unwrap_or(0);
-                        let (_, g) = bend_weight_gradient(
-                            n1.map(x),
-                            n2.map(x),
-                            [pos_of(ea), pos_of(eb)],
-                            edge_flip[edge as usize],
-                            edge_gap[edge as usize],
-                        );
-                        let scale = phi * w0 * b_other;
-                        for (tri, gt) in [(n1, g[0]), (n2, g[1])] {
-                            for i in 0..3 {
-                                a.push(tri[i], gt[i] * -scale);
-                            }
-                        }
                     }
                     out.push(a);
                 }

@@ -67,7 +67,9 @@ fn brute(pos: &[P], tris: &[[u32; 3]], r: f64) -> cleft_contact::CandidatePairs 
 /// the gap; one per edge (node) within the gap that is the closest feature of every triangle
 /// containing it (triangles through the vertex itself excluded). Edge–edge: interior closest points on both
 /// edges, within the gap, non-zero weight (end/parallel fade times both bend weights).
-fn brute_active(pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
+/// `bend_pos`: the positions of the last bend pass (the bend weights are frozen between
+/// passes, `ContactStats::bends_refreshed`).
+fn brute_active(pos: &[P], bend_pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
     #[derive(PartialEq)]
     enum F {
         Face,
@@ -123,7 +125,7 @@ fn brute_active(pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
     }
     // Bend weight of an edge from its faces (brute search), 1 on a free edge.
     let bend = |e: [u32; 2]| {
-        let r = rise_of(pos, tris, e);
+        let r = rise_of(bend_pos, tris, e);
         if r.is_infinite() {
             1.0
         } else {
@@ -210,8 +212,13 @@ proptest! {
         let mut c = SelfContact::new(pos.len(), &tris, gap, opts).unwrap();
         let mut f = vec![[0.0; 3]; pos.len()];
         let mut rng = Rng(seed ^ 0xABCD);
+        let mut bend_pos = pos.clone();
         for step in 0..moves {
             let s = c.compute(&pos, &mut f).unwrap();
+            if s.bends_refreshed {
+                bend_pos.clone_from(&pos);
+            }
+            prop_assert!(step > 0 || s.bends_refreshed, "a first bend pass");
             if s.list_rebuilt {
                 // Right after a broad phase the list is exactly the pairs within r (with the
                 // margin of this list: it adapts to the motion).
@@ -223,7 +230,9 @@ proptest! {
                 let bee: Vec<_> = bee_all
                     .iter()
                     .copied()
-                    .filter(|(e, f)| eligible(&pos, &tris, *e, gap) && eligible(&pos, &tris, *f, gap))
+                    .filter(|(e, f)| {
+                        eligible(&bend_pos, &tris, *e, gap) && eligible(&bend_pos, &tris, *f, gap)
+                    })
                     .collect();
                 let (cvt, cee) = c.candidates();
                 prop_assert_eq!(&cvt, &bvt, "step {}", step);
@@ -235,7 +244,7 @@ proptest! {
                 }
             }
             // At every step the force-carrying pairs are exactly the owned pairs within the gap.
-            let (gvt, gee) = brute_active(&pos, &tris, gap);
+            let (gvt, gee) = brute_active(&pos, &bend_pos, &tris, gap);
             prop_assert_eq!(s.vertex_triangle_pairs, gvt, "step {}", step);
             prop_assert_eq!(s.edge_edge_pairs, gee, "step {}", step);
             // Random motion: sometimes within the margin (list kept), sometimes beyond.
