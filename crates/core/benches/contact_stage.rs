@@ -8,7 +8,7 @@
 //!
 //! Run: `cargo bench -p cleft-core --bench contact_stage -- [TRIANGLES,...]`
 //! (default 10000,54400). `CLEFT_BENCH_NO_EDGE_EDGE=1` turns the edge–edge pairs off (their
-//! share of the cost); after the table line, the inner-list refreshes and the mean
+//! share of the cost); after the table line, the inner-list refreshes, the bend passes and the mean
 //! candidate and inner-list lengths per step.
 
 use std::time::{Duration, Instant};
@@ -115,7 +115,7 @@ fn main() {
         let (mut te, mut tc) = (Duration::ZERO, Duration::ZERO);
         let (mut tb, mut tn) = (Duration::ZERO, Duration::ZERO);
         let (mut rebuilds, mut active) = (0, 0);
-        let mut inner_refreshes = 0;
+        let (mut inner_refreshes, mut bend_passes) = (0, 0);
         let (mut cand_sum, mut inner_sum) = (0usize, 0usize);
         for s in 0..steps {
             let ph = 2.0 * std::f64::consts::PI * s as f64 / 200.0;
@@ -135,6 +135,7 @@ fn main() {
             tc += t.elapsed();
             rebuilds += st.list_rebuilt as usize;
             inner_refreshes += st.inner_list_rebuilt as usize;
+            bend_passes += st.bends_refreshed as usize;
             cand_sum += st.candidates;
             inner_sum += st.inner_candidates;
             tb += st.broad_phase;
@@ -157,7 +158,7 @@ fn main() {
             rebuilds
         );
         println!(
-            "{:>8} inner refreshes {inner_refreshes}, mean candidates {}, inner {}",
+            "{:>8} inner refreshes {inner_refreshes}, bend passes {bend_passes}, mean candidates {}, inner {}",
             "",
             cand_sum / steps,
             inner_sum / steps

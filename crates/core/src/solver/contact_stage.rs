@@ -57,6 +57,9 @@ pub struct ContactReport {
     pub edge_list_builds: u64,
     /// Refreshes of the narrow phase's inner list.
     pub inner_refreshes: u64,
+    /// Bend passes (the edges' bend weights taken afresh; frozen in between, see
+    /// `cleft_contact::BEND_REFRESH`).
+    pub bend_passes: u64,
     /// Largest number of candidate pairs (Verlet list, both kinds) at any evaluation.
     pub max_candidates: usize,
     /// Largest number of them in the narrow phase's inner lists at any evaluation.
@@ -218,6 +221,7 @@ impl ContactStage {
         r.list_builds += s.list_rebuilt as u64;
         r.edge_list_builds += s.edge_list_rebuilt as u64;
         r.inner_refreshes += s.inner_list_rebuilt as u64;
+        r.bend_passes += s.bends_refreshed as u64;
         r.max_candidates = r.max_candidates.max(s.candidates);
         r.max_inner_candidates = r.max_inner_candidates.max(s.inner_candidates);
         self.time += s.broad_phase + s.narrow_phase;
