@@ -244,38 +244,19 @@ type VtChunkItem<'a> = (
 
 /// One chunk of the edge–edge narrow phase: candidates, inner list, output.
 type EeChunkItem<'a> = (
-    ((&'a [EeCand], &'a Vec<(u32, f64)>), &'a mut Vec<ActiveEe>),
+    ((&'a [EeCand], &'a Vec<(u32, f64)>), &'a mut Vec<Active>),
     &'a f64,
 );
 
-/// One force-carrying vertex–triangle pair: node `nodes[i]` receives `f[i]`.
+/// One force-carrying pair, vertex–triangle (the vertex, then the triangle's corners) or
+/// edge–edge (the two edges' nodes; the bend weights are frozen, so no other node gets a
+/// force): node `nodes[i]` receives `f[i]`.
 #[derive(Clone, Copy, Debug)]
 struct Active {
     nodes: [u32; 4],
     f: [P; 4],
     energy: f64,
     pen: f64,
-}
-
-/// One force-carrying edge–edge pair: the four edge nodes (the bend weights are frozen, so
-/// the edges' other face corners get no force); `n` entries used.
-#[derive(Clone, Copy, Debug)]
-struct ActiveEe {
-    nodes: [u32; 4],
-    f: [P; 4],
-    n: u8,
-    energy: f64,
-    pen: f64,
-}
-
-impl ActiveEe {
-    #[inline]
-    fn push(&mut self, node: u32, f: Vector) {
-        let i = self.n as usize;
-        self.nodes[i] = node;
-        self.f[i] = f.to_array();
-        self.n += 1;
-    }
 }
 
 /// One BVH with its update buffers.
@@ -430,7 +411,7 @@ pub struct SelfContact {
     ee: Vec<EeCand>,
     ee_chunks: Vec<Vec<EeCand>>,
     act_chunks: Vec<Vec<Active>>,
-    ee_act_chunks: Vec<Vec<ActiveEe>>,
+    ee_act_chunks: Vec<Vec<Active>>,
     cls_chunks: Vec<VtScratch>,
     /// Inclusion–exclusion weights ([`VertexRule::InclusionExclusion`]) of every edge,
     /// `−(n_e − 1)`, and every node, `1 − n_T + Σ_{e∋n}(n_e − 1)`, counting active triangles;
@@ -1780,47 +1761,35 @@ impl SelfContact {
                     let phi = 0.5 * k * pen * pen;
                     let fk = u * (wt * k * pen);
                     let bw = [1.0 - ss.s, ss.s, -(1.0 - ss.t), -ss.t];
-                    let mut a = ActiveEe {
-                        nodes: [0; 4],
-                        f: [[0.0; 3]; 4],
-                        n: 0,
+                    out.push(Active {
+                        nodes: [e[0], e[1], f[0], f[1]],
+                        f: std::array::from_fn(|i| {
+                            (fk * bw[i] - dw[i] * (phi * be * bf)).to_array()
+                        }),
                         energy: wt * phi,
                         pen,
-                    };
-                    for (i, node) in [e[0], e[1], f[0], f[1]].into_iter().enumerate() {
-                        a.push(node, fk * bw[i] - dw[i] * (phi * be * bf));
-                    }
-                    out.push(a);
+                    });
                 }
             }
         );
 
-        // 4. Sequential accumulation in list order: deterministic.
-        for chunk in &self.act_chunks[..nvt] {
-            for a in chunk {
-                for i in 0..4 {
-                    let fo = &mut forces_out[a.nodes[i] as usize];
-                    fo[0] += a.f[i][0];
-                    fo[1] += a.f[i][1];
-                    fo[2] += a.f[i][2];
-                }
-                stats.energy += a.energy;
-                stats.max_penetration = stats.max_penetration.max(a.pen);
+        // 4. Sequential accumulation in list order (vertex–triangle, then edge–edge):
+        //    deterministic.
+        stats.vertex_triangle_pairs = self.act_chunks[..nvt].iter().map(Vec::len).sum();
+        stats.edge_edge_pairs = self.ee_act_chunks[..nee].iter().map(Vec::len).sum();
+        for a in self.act_chunks[..nvt]
+            .iter()
+            .chain(&self.ee_act_chunks[..nee])
+            .flatten()
+        {
+            for i in 0..4 {
+                let fo = &mut forces_out[a.nodes[i] as usize];
+                fo[0] += a.f[i][0];
+                fo[1] += a.f[i][1];
+                fo[2] += a.f[i][2];
             }
-            stats.vertex_triangle_pairs += chunk.len();
-        }
-        for chunk in &self.ee_act_chunks[..nee] {
-            for a in chunk {
-                for i in 0..a.n as usize {
-                    let fo = &mut forces_out[a.nodes[i] as usize];
-                    fo[0] += a.f[i][0];
-                    fo[1] += a.f[i][1];
-                    fo[2] += a.f[i][2];
-                }
-                stats.energy += a.energy;
-                stats.max_penetration = stats.max_penetration.max(a.pen);
-            }
-            stats.edge_edge_pairs += chunk.len();
+            stats.energy += a.energy;
+            stats.max_penetration = stats.max_penetration.max(a.pen);
         }
     }
 
@@ -1850,17 +1819,14 @@ impl SelfContact {
                 }
             }
         };
-        for chunk in &self.act_chunks[..self.vt_nchunks.min(self.act_chunks.len())] {
-            for a in chunk {
-                add(&a.nodes, &a.f, a.energy);
-            }
-        }
+        let nvt = self.vt_nchunks.min(self.act_chunks.len());
         let nee = self.ee.len().div_ceil(CHUNK).min(self.ee_act_chunks.len());
-        for chunk in &self.ee_act_chunks[..nee] {
-            for a in chunk {
-                let n = a.n as usize;
-                add(&a.nodes[..n], &a.f[..n], a.energy);
-            }
+        for a in self.act_chunks[..nvt]
+            .iter()
+            .chain(&self.ee_act_chunks[..nee])
+            .flatten()
+        {
+            add(&a.nodes, &a.f, a.energy);
         }
     }
 
@@ -1891,9 +1857,8 @@ impl SelfContact {
 }
 
 /// Squared rise `ρ² = L²c/8` (m², ∞ on a free edge) and bend weight of edge `e`, from the
-/// unit normals of its faces (`normal_of(t)`) and the node positions (`x`). One formula for
-/// the full pass over all edges and for the edges evaluated one by one, so both give the same
-/// bits. No root unless the weight is in its ramp.
+/// unit normals of its faces (`normal_of(t)`) and the node positions (`x`); the bend pass's
+/// formula. No root unless the weight is in its ramp.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn edge_rise_weight(
