@@ -14,8 +14,9 @@ fn design() -> String {
 
 #[test]
 fn cleft_test_json_and_output_folder() {
-    let out = std::env::temp_dir().join(format!("cleft-cli-cleft-test-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
+    // Removed when the test ends; the run writes into a folder it creates itself.
+    let tmp = tempfile::TempDir::with_prefix("cleft-cli-cleft-test-").unwrap();
+    let out = tmp.path().join("run");
     let o = Command::new(env!("CARGO_BIN_EXE_cleft"))
         .args([
             "cleft-test",
@@ -97,8 +98,9 @@ fn bad_resolution_exits_2_naming_the_flag() {
 fn sigterm_finalises_the_files_as_interrupted() {
     // A run stopped by SIGTERM (a scheduler's or `timeout`'s stop, not only Ctrl-C) ends the
     // step, finalises the MCAP file as incomplete and leaves no `.partial` file behind.
-    let out = std::env::temp_dir().join(format!("cleft-cli-sigterm-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
+    // Removed when the test ends; the run writes into a folder it creates itself.
+    let tmp = tempfile::TempDir::with_prefix("cleft-cli-sigterm-").unwrap();
+    let out = tmp.path().join("run");
     let nasa_b1 = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../data/designs/nasa-b1.toml"
@@ -141,7 +143,6 @@ fn sigterm_finalises_the_files_as_interrupted() {
     let text = String::from_utf8_lossy(&inspect.stdout);
     assert!(inspect.status.success(), "{text}");
     assert!(text.contains("interrupted"), "{text}");
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]

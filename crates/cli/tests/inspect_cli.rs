@@ -2,16 +2,14 @@
 //! final energies, the intersection count of the last frame (a planted crossing pair is found, a
 //! separated mesh has none), and bad input exits with code 2.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use cleft_record::{Energies, Frame, McapOptions, McapRecorder, Topology};
 
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cleft-inspect-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmpdir(name: &str) -> tempfile::TempDir {
+    // Removed when the test ends, so test runs leave nothing behind in the temp folder.
+    tempfile::TempDir::with_prefix(format!("cleft-inspect-{name}-")).unwrap()
 }
 
 /// Two triangles sharing no node: the second crosses the first when `cross`, else lies 1 m above.
@@ -72,7 +70,8 @@ fn inspect_json(path: &Path) -> serde_json::Value {
 
 #[test]
 fn inspect_counts_frames_energies_and_intersections_of_the_last_frame() {
-    let dir = tmpdir("count");
+    let tmp = tmpdir("count");
+    let dir = tmp.path();
     let crossing = dir.join("crossing.mcap");
     write_two_triangles(&crossing, true, 3);
     let j = inspect_json(&crossing);
@@ -93,7 +92,8 @@ fn inspect_counts_frames_energies_and_intersections_of_the_last_frame() {
 
 #[test]
 fn export_vtk_writes_every_frame_and_a_pvd() {
-    let dir = tmpdir("vtk");
+    let tmp = tmpdir("vtk");
+    let dir = tmp.path();
     let run = dir.join("run.mcap");
     write_two_triangles(&run, false, 4);
     let out_dir = dir.join("vtk");
@@ -126,7 +126,8 @@ fn export_vtk_writes_every_frame_and_a_pvd() {
 
 #[test]
 fn bad_run_files_exit_with_code_2_naming_the_file() {
-    let dir = tmpdir("bad");
+    let tmp = tmpdir("bad");
+    let dir = tmp.path();
     let missing = dir.join("missing.mcap");
     let out = cleft().arg("inspect").arg(&missing).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
@@ -143,7 +144,8 @@ fn bad_run_files_exit_with_code_2_naming_the_file() {
 /// the last intact frame.
 #[test]
 fn inspect_reads_a_truncated_file_as_far_as_it_is_intact() {
-    let d = tmpdir("truncated");
+    let tmp = tmpdir("truncated");
+    let d = tmp.path();
     let full = d.join("run.mcap");
     // Enough frames for several chunks (the chunk size counts uncompressed bytes).
     write_two_triangles(&full, false, 20_000);
@@ -164,5 +166,4 @@ fn inspect_reads_a_truncated_file_as_far_as_it_is_intact() {
     std::fs::write(&stub, &bytes[..64]).unwrap();
     let out = cleft().arg("inspect").arg(&stub).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
-    let _ = std::fs::remove_dir_all(&d);
 }

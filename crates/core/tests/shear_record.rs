@@ -8,7 +8,9 @@ use cleft_core::record_observer::{RecordObserver, RecordOptions};
 
 #[test]
 fn shear_mcap_and_vtu_are_readable() {
-    let dir = std::env::temp_dir().join(format!("cleft-shear-record-{}", std::process::id()));
+    // Removed when the test ends, whichever way it ends.
+    let tmp = tempfile::TempDir::with_prefix("cleft-shear-record-").unwrap();
+    let dir = tmp.path().join("run");
     let cfg = ShearConfig::isotropic(300, ShearMethod::Explicit);
     let (model, _, _) = rectangle_model(&cfg).unwrap();
     let mut rec = RecordObserver::create(
@@ -66,5 +68,4 @@ print("ok", n, len(vtus))
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }

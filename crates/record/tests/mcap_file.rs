@@ -9,11 +9,9 @@ use cleft_record::*;
 use foxglove::Decode as _;
 use foxglove::messages::SceneUpdate;
 
-fn tmpdir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("cleft-record-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmpdir(name: &str) -> tempfile::TempDir {
+    // Removed when the test ends, so test runs leave nothing behind in the temp folder.
+    tempfile::TempDir::with_prefix(format!("cleft-record-{name}-")).unwrap()
 }
 
 /// Unit square split in two triangles plus one diagonal bar.
@@ -41,7 +39,8 @@ fn summary_metadata(bytes: &[u8]) -> BTreeMap<String, String> {
 
 #[test]
 fn mcap_reads_back_with_counts_schemas_and_exact_frames() {
-    let dir = tmpdir("roundtrip");
+    let tmp = tmpdir("roundtrip");
+    let dir = tmp.path();
     let path = dir.join("run.mcap");
     let (pos0, tris, bars) = square();
     let topo = Topology {
@@ -152,7 +151,8 @@ fn mcap_reads_back_with_counts_schemas_and_exact_frames() {
 
 #[test]
 fn interrupted_and_dropped_runs_are_valid_files_marked_incomplete() {
-    let dir = tmpdir("incomplete");
+    let tmp = tmpdir("incomplete");
+    let dir = tmp.path();
     let (pos, tris, _) = square();
     let topo = Topology {
         n_nodes: 4,
@@ -184,7 +184,8 @@ fn interrupted_and_dropped_runs_are_valid_files_marked_incomplete() {
 
 #[test]
 fn a_run_that_never_finalises_leaves_only_the_partial_file() {
-    let dir = tmpdir("killed");
+    let tmp = tmpdir("killed");
+    let dir = tmp.path();
     let (pos, tris, _) = square();
     let topo = Topology {
         n_nodes: 4,
@@ -206,7 +207,8 @@ fn a_run_that_never_finalises_leaves_only_the_partial_file() {
 
 #[test]
 fn bad_lengths_and_missing_colour_fields_are_errors_naming_the_field() {
-    let dir = tmpdir("errors");
+    let tmp = tmpdir("errors");
+    let dir = tmp.path();
     let (pos, tris, _) = square();
     let topo = Topology {
         n_nodes: 4,

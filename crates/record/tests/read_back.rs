@@ -3,11 +3,9 @@
 
 use cleft_record::*;
 
-fn tmpdir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("cleft-read-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmpdir(name: &str) -> tempfile::TempDir {
+    // Removed when the test ends, so test runs leave nothing behind in the temp folder.
+    tempfile::TempDir::with_prefix(format!("cleft-read-{name}-")).unwrap()
 }
 
 fn write_run(path: &std::path::Path, frames: u64, complete: bool) -> Vec<Vec<[f64; 3]>> {
@@ -55,7 +53,8 @@ fn write_run(path: &std::path::Path, frames: u64, complete: bool) -> Vec<Vec<[f6
 
 #[test]
 fn scan_run_returns_every_frame_in_order_and_the_last_energies() {
-    let dir = tmpdir("all");
+    let tmp = tmpdir("all");
+    let dir = tmp.path();
     let path = dir.join("run.mcap");
     let written = write_run(&path, 6, true);
     let mut seen = Vec::new();
@@ -80,7 +79,8 @@ fn scan_run_returns_every_frame_in_order_and_the_last_energies() {
 
 #[test]
 fn an_interrupted_run_reads_back_as_incomplete() {
-    let dir = tmpdir("incomplete");
+    let tmp = tmpdir("incomplete");
+    let dir = tmp.path();
     let path = dir.join("run.mcap");
     write_run(&path, 2, false);
     let scan = scan_run(&path, |_, _| Ok(())).unwrap();

@@ -4,11 +4,9 @@
 use cleft_record::figure::{HeatMap, LinePlot, Series, splat_to_grid};
 use cleft_record::*;
 
-fn tmpdir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("cleft-record-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmpdir(name: &str) -> tempfile::TempDir {
+    // Removed when the test ends, so test runs leave nothing behind in the temp folder.
+    tempfile::TempDir::with_prefix(format!("cleft-record-{name}-")).unwrap()
 }
 
 /// (name, attributes, text) of one XML element.
@@ -107,7 +105,8 @@ fn f64s(b: &[u8]) -> Vec<f64> {
 
 #[test]
 fn vtu_series_is_well_formed_with_counts_and_exact_arrays() {
-    let dir = tmpdir("vtu");
+    let tmp = tmpdir("vtu");
+    let dir = tmp.path();
     let pos = vec![[0., 0., 0.], [1., 0., 0.], [1., 1., 0.], [0., 1., 0.25]];
     let tris = [[0u32, 1, 2], [0, 2, 3]];
     let bars = [[1u32, 3]];
@@ -222,7 +221,8 @@ fn decode_png(path: &std::path::Path) -> (u32, u32, Vec<u8>) {
 
 #[test]
 fn figures_decode_as_png_of_the_expected_size_and_show_the_data() {
-    let dir = tmpdir("png");
+    let tmp = tmpdir("png");
+    let dir = tmp.path();
     let (nx, ny) = (4, 2);
     // left half low, right half high
     let vals = [0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 1.0];
