@@ -115,7 +115,7 @@ fn vtu_series_is_well_formed_with_counts_and_exact_arrays() {
         triangles: &tris,
         bars: &bars,
     };
-    let mut s = VtuSeries::create(&dir, "run", topo).unwrap();
+    let mut s = VtuSeries::create(dir, "run", topo).unwrap();
     let stress = [[1e6, 2.0, 3.0], [4.0, 5.0, 6.0]];
     let state = [1u8, 2];
     let force = [7.5];
@@ -187,7 +187,7 @@ fn vtu_series_is_well_formed_with_counts_and_exact_arrays() {
     assert_eq!(f64s(&array("TimeValue")), vec![0.5]);
 
     // a wrong length names the field
-    let e = s_err(&dir, topo);
+    let e = s_err(dir, topo);
     assert!(
         e.contains("film field `stress`") && e.contains("expected 2"),
         "{e}"
