@@ -95,7 +95,7 @@ impl ShearResult {
 impl Inflation {
     /// The summary of `cleft inflate --json`: the case (`design`, `symmetry` "sector" | "hull",
     /// `resolution` "MxQ", the load `dp_bottom_Pa`, `gradient_Pa_m`, `gravity_m_s2`, the
-    /// `relaxation` algorithm "kinetic-damping" | "fire"), the final shape (`volume_m3`,
+    /// `relaxation` algorithm "kinetic-damping" | "fire" | "lbfgs"), the final shape (`volume_m3`,
     /// `height_m`, `extent_m`, `max_radius_m`), the strain energy (total, film, tendon, and
     /// `strain_energy_hull_check_J` of the full hull evaluated from the replicated positions —
     /// `hull_energy`, from [`Inflation::hull_state`]), `equator_tendon_force_N`,

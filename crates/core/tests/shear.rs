@@ -77,3 +77,17 @@ fn shear_isotropic_explicit() {
         r.energy_balance_error
     );
 }
+
+/// The same benchmark relaxed by L-BFGS (`--relaxation lbfgs`): the same exact tension field,
+/// found by another algorithm. At the default tolerance (1e-6) L-BFGS stops with both
+/// triangles of the top-left corner still taut at σ1 ≈ 0.1 MPa (0.24% of the field, forces
+/// inside the tolerance), so the slack-corner check fails; at 1e-7 the corner has gone slack
+/// as it does with kinetic damping at 1e-6 (docs/VALIDATION.md, "L-BFGS").
+#[test]
+fn shear_isotropic_quasi_static_lbfgs() {
+    let mut cfg = ShearConfig::isotropic(COARSE, ShearMethod::QuasiStatic);
+    cfg.relax.algorithm = cleft_core::Relaxation::Lbfgs;
+    cfg.relax.tolerance = 1e-7;
+    let (_sim, r) = run_shear(&cfg, &mut NoObserver).unwrap();
+    check(&r, "quasi-static, L-BFGS");
+}

@@ -109,6 +109,12 @@ fn bar_mass_period_matches_analytic() {
 /// quasi-static equilibrium stretches each bar by `Mg/(2EA)·L0`.
 #[test]
 fn rigid_body_hangs_on_two_bars() {
+    for algorithm in cleft_core::Relaxation::ALL {
+        rigid_body_hangs_on_two_bars_with(algorithm);
+    }
+}
+
+fn rigid_body_hangs_on_two_bars_with(algorithm: cleft_core::Relaxation) {
     let mut b = ModelBuilder::new();
     let a0 = b.add_node([-1.0, 0.0, 2.0]);
     let a1 = b.add_node([1.0, 0.0, 2.0]);
@@ -140,14 +146,16 @@ fn rigid_body_hangs_on_two_bars() {
     sim.add_load(Box::new(Gravity::default()), Amplitude::Constant(1.0));
     let mut set = RelaxSettings::default();
     set.tolerance = 1e-9;
+    set.algorithm = algorithm;
     sim.run_step(&Step::quasi_static("hang", 1.0, set), &mut NoObserver)
-        .unwrap();
+        .unwrap_or_else(|e| panic!("{}: {e}", algorithm.name()));
     let g = 9.80665;
     let dz = m * g / 2.0 / 1.0e4 * 2.0;
     let z = sim.state.bodies[0].position[2];
     assert!(
         (z + dz).abs() < 1e-6 * dz.max(1.0),
-        "body z = {z}, expected {}",
+        "{}: body z = {z}, expected {}",
+        algorithm.name(),
         -dz
     );
     for &t in &[t0, t1] {
@@ -169,13 +177,14 @@ fn shear_positions(threads: usize) -> Vec<[f64; 3]> {
     })
 }
 
-fn relax_positions(threads: usize) -> Vec<[f64; 3]> {
+fn relax_positions(threads: usize, algorithm: cleft_core::Relaxation) -> Vec<[f64; 3]> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
     pool.install(|| {
-        let cfg = ShearConfig::isotropic(2400, ShearMethod::QuasiStatic);
+        let mut cfg = ShearConfig::isotropic(2400, ShearMethod::QuasiStatic);
+        cfg.relax.algorithm = algorithm;
         let (sim, _) = run_shear(&cfg, &mut NoObserver).unwrap();
         sim.state.x.clone()
     })
@@ -190,11 +199,18 @@ fn one_and_two_threads_give_identical_bits() {
             .zip(&b)
             .all(|(p, q)| p.iter().zip(q).all(|(u, v)| u.to_bits() == v.to_bits()))
     );
-    let a = relax_positions(1);
-    let b = relax_positions(2);
-    assert!(
-        a.iter()
-            .zip(&b)
-            .all(|(p, q)| p.iter().zip(q).all(|(u, v)| u.to_bits() == v.to_bits()))
-    );
+    for algorithm in [
+        cleft_core::Relaxation::KineticDamping,
+        cleft_core::Relaxation::Lbfgs,
+    ] {
+        let a = relax_positions(1, algorithm);
+        let b = relax_positions(2, algorithm);
+        assert!(
+            a.iter()
+                .zip(&b)
+                .all(|(p, q)| p.iter().zip(q).all(|(u, v)| u.to_bits() == v.to_bits())),
+            "{}",
+            algorithm.name()
+        );
+    }
 }

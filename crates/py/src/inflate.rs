@@ -48,7 +48,7 @@ pub(crate) fn symmetry(py: Python<'_>, field: &str, s: &str) -> PyResult<Symmetr
     }
 }
 
-/// `"kinetic-damping"` | `"fire"` (the core's [`Relaxation::name`]s) for the argument `field`.
+/// `"kinetic-damping"` | `"fire"` | `"lbfgs"` (the core's [`Relaxation::name`]s) for the argument `field`.
 pub(crate) fn relaxation(py: Python<'_>, field: &str, s: &str) -> PyResult<Relaxation> {
     Relaxation::from_name(s).ok_or_else(|| {
         let names: Vec<String> = Relaxation::ALL

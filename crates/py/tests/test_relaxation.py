@@ -1,7 +1,7 @@
 """The ``relaxation=`` argument of cleft.cleft_test and cleft.inflate (the CLI's
-``--relaxation kinetic-damping|fire``): the default, a FIRE clefting test of the 48-lobe test
-balloon checked against the measures' definitions, FIRE and kinetic damping finding the same
-inflated equilibrium, and a bad value rejected naming the argument and the allowed values."""
+``--relaxation kinetic-damping|fire|lbfgs``): the default, a FIRE clefting test of the 48-lobe
+test balloon checked against the measures' definitions, FIRE and L-BFGS each finding kinetic
+damping's inflated equilibrium, and a bad value rejected naming the argument and the allowed values."""
 
 from __future__ import annotations
 
@@ -31,14 +31,15 @@ def test_fire_clefting_test_converges_without_intersections(test48_fire_cleft):
     assert s["clefted"] == (s["CF6"] > 0.8)
 
 
-def test_fire_and_kinetic_damping_inflate_to_the_same_volume():
+@pytest.mark.parametrize("other", ["fire", "lbfgs"])
+def test_other_algorithms_and_kinetic_damping_inflate_to_the_same_volume(other):
     # two algorithms stopped at the same relative residual (1e-6) reach the same equilibrium
     kd = cleft.inflate(DESIGNS / "test-48.toml", resolution="12x2").summary
-    fire = cleft.inflate(DESIGNS / "test-48.toml", resolution="12x2", relaxation="fire").summary
-    assert (kd["relaxation"], fire["relaxation"]) == ("kinetic-damping", "fire")
-    assert kd["converged"] and fire["converged"]
-    assert kd["iterations"] != fire["iterations"]  # the argument reached the solver
-    assert fire["volume_m3"] == pytest.approx(kd["volume_m3"], rel=1e-6)
+    o = cleft.inflate(DESIGNS / "test-48.toml", resolution="12x2", relaxation=other).summary
+    assert (kd["relaxation"], o["relaxation"]) == ("kinetic-damping", other)
+    assert kd["converged"] and o["converged"]
+    assert kd["iterations"] != o["iterations"]  # the argument reached the solver
+    assert o["volume_m3"] == pytest.approx(kd["volume_m3"], rel=1e-6)
 
 
 @pytest.mark.parametrize("run", [cleft.cleft_test, cleft.inflate], ids=["cleft_test", "inflate"])

@@ -1,4 +1,4 @@
-//! `--relaxation kinetic-damping|fire`: the relaxation algorithm of every quasi-static step,
+//! `--relaxation kinetic-damping|fire|lbfgs`: the relaxation algorithm of every quasi-static step,
 //! shared by `cleft inflate` and `cleft cleft-test`.
 
 use clap::ValueEnum;
@@ -13,6 +13,8 @@ pub enum RelaxationArg {
     KineticDamping,
     /// FIRE (Bitzek et al. 2006) on the same fictitious masses, with its published parameters.
     Fire,
+    /// Preconditioned L-BFGS on the total potential (line search on the residual's slope).
+    Lbfgs,
 }
 
 impl RelaxationArg {
@@ -21,6 +23,7 @@ impl RelaxationArg {
         match self {
             RelaxationArg::KineticDamping => Relaxation::KineticDamping,
             RelaxationArg::Fire => Relaxation::Fire,
+            RelaxationArg::Lbfgs => Relaxation::Lbfgs,
         }
     }
 }

@@ -193,7 +193,7 @@ pub struct CleftTestSummary {
     /// Method of the test's steps.
     pub method: CleftMethod,
     /// Relaxation algorithm of every quasi-static step (the symmetric start always, the
-    /// clefting steps with the quasi-static method): `"kinetic-damping"` or `"fire"`.
+    /// clefting steps with the quasi-static method): `"kinetic-damping"`, `"fire"` or `"lbfgs"`.
     pub relaxation: Relaxation,
     /// Symmetric volume, m³.
     #[serde(rename = "V_sym_m3")]

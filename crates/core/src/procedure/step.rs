@@ -36,7 +36,7 @@ impl Default for ExplicitSettings {
 }
 
 /// Which relaxation algorithm a quasi-static step uses. Serialised (summaries) and named
-/// (CLI `--relaxation`, Python `relaxation=`) in kebab case: `"kinetic-damping"`, `"fire"`.
+/// (CLI `--relaxation`, Python `relaxation=`) in kebab case: `"kinetic-damping"`, `"fire"`, `"lbfgs"`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Relaxation {
@@ -46,17 +46,25 @@ pub enum Relaxation {
     KineticDamping,
     /// FIRE (Bitzek et al. 2006) on the same fictitious masses.
     Fire,
+    /// Preconditioned L-BFGS on the total potential with a line search on the residual's
+    /// slope (`solver::lbfgs`); the preconditioner is the same fictitious masses.
+    Lbfgs,
 }
 
 impl Relaxation {
     /// Every algorithm (the values the CLI's `--relaxation` and Python's `relaxation=` accept).
-    pub const ALL: [Relaxation; 2] = [Relaxation::KineticDamping, Relaxation::Fire];
+    pub const ALL: [Relaxation; 3] = [
+        Relaxation::KineticDamping,
+        Relaxation::Fire,
+        Relaxation::Lbfgs,
+    ];
 
-    /// `"kinetic-damping"` or `"fire"` (the serialised name).
+    /// `"kinetic-damping"`, `"fire"` or `"lbfgs"` (the serialised name).
     pub fn name(self) -> &'static str {
         match self {
             Relaxation::KineticDamping => "kinetic-damping",
             Relaxation::Fire => "fire",
+            Relaxation::Lbfgs => "lbfgs",
         }
     }
 

@@ -13,6 +13,7 @@
 pub mod assembly;
 pub mod contact_stage;
 pub mod explicit;
+pub(crate) mod lbfgs;
 pub mod relax;
 pub mod stable;
 

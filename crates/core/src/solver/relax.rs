@@ -1,5 +1,6 @@
 //! Quasi-static relaxation (PROCEDURES.md §0): dynamic relaxation with fictitious masses and
-//! kinetic damping, or FIRE on the same masses.
+//! kinetic damping, FIRE on the same masses, or L-BFGS preconditioned by them
+//! (`solver/lbfgs.rs`).
 //!
 //! Fictitious masses: one isotropic mass per node, `m_i = mass_factor·R_i` (Δt = 1), with `R_i` the
 //! largest Gershgorin row sum of the node's rows of the tangent stiffness (element/stiffness.rs).
@@ -21,6 +22,7 @@ use crate::observer::{Frame, Observer, StepInfo};
 use crate::procedure::step::{RelaxSettings, Relaxation, Step};
 use crate::rigid::{AxisMotion, BodyState, body_mass, gather_tied_forces, place_tied_nodes};
 use crate::solver::assembly::{NODE_CHUNK, external_forces, internal_forces};
+use crate::solver::lbfgs::Lbfgs;
 use crate::solver::{Simulation, StepReport};
 
 /// FIRE parameters (Bitzek et al., PRL 97, 170201, 2006), their published defaults.
@@ -304,6 +306,7 @@ pub(crate) fn run(
     let mut body_v = vec![([0.0; 3], [0.0; 3]); nb];
     let mut body_ke = vec![0.0; nb];
     let mut body_ke_prev = vec![0.0; nb];
+    let mut lbfgs = (set.algorithm == Relaxation::Lbfgs).then(|| Lbfgs::new(sim));
     let mut total_iter = 0u64;
     let mut inc_iters = Vec::with_capacity(set.increments);
     let mut rel = f64::INFINITY;
@@ -325,6 +328,10 @@ pub(crate) fn run(
         } = sim;
         internal_forces(model, state, fields, ws, false);
         update_masses(sim, set.mass_factor, true);
+        if let Some(lb) = lbfgs.as_mut() {
+            lb.restart();
+            lb.set_preconditioner(sim, set);
+        }
         for (p, o) in sim.ws.prev_state.iter_mut().zip(&sim.fields.tri) {
             *p = o.state;
         }
@@ -485,6 +492,18 @@ pub(crate) fn run(
                     ke_nodes = None;
                     if since_mass >= set.mass_update_interval {
                         update_masses(sim, set.mass_factor, false);
+                        since_mass = 0;
+                    }
+                }
+                Relaxation::Lbfgs => {
+                    // `state.v` holds the search direction, not a velocity: nothing moves
+                    // between iterations, so the kinetic energy is zero
+                    let lb = lbfgs.as_mut().expect("built for this algorithm");
+                    lb.iterate(sim, &body_r);
+                    ke_nodes = Some(0.0);
+                    if since_mass >= set.mass_update_interval {
+                        update_masses(sim, set.mass_factor, false);
+                        lb.set_preconditioner(sim, set);
                         since_mass = 0;
                     }
                 }
@@ -767,7 +786,7 @@ fn move_body(sim: &mut Simulation, b: usize, body_v: &[([f64; 3], [f64; 3])], h:
 }
 
 /// `x += h·v` for free nodes and bodies (tied nodes placed rigidly).
-fn move_all(sim: &mut Simulation, body_v: &[([f64; 3], [f64; 3])], h: f64) {
+pub(super) fn move_all(sim: &mut Simulation, body_v: &[([f64; 3], [f64; 3])], h: f64) {
     move_nodes(sim, h);
     for b in 0..sim.model.bodies.len() {
         move_body(sim, b, body_v, h);

@@ -219,8 +219,8 @@ def inflate(
     ``gravity`` (m/s²): override the design's ``[test_load]``. ``symmetry``: ``"sector"`` (half a
     lobe between mirror planes, replicated; hundreds of times cheaper) or ``"hull"``.
     ``pattern``: one of the design's alternative lobe patterns. ``relaxation``: the relaxation
-    algorithm of every step, ``"kinetic-damping"`` (default) or ``"fire"``, like
-    ``--relaxation``. ``contact``: self-contact of the film in every step, like
+    algorithm of every step, ``"kinetic-damping"`` (default), ``"fire"`` or
+    ``"lbfgs"``, like ``--relaxation``. ``contact``: self-contact of the film in every step, like
     ``--contact on`` (off by default: the symmetric inflation folds nothing; the summary's
     ``intersections`` counts crossing film triangles of the hull either way). ``out``: a
     folder that receives
@@ -350,7 +350,7 @@ def cleft_test(
     translations fixed) or ``"free-vertical"`` (as in the symmetric inflation), like
     ``--top-fitting``. ``relaxation``: the algorithm of every quasi-static step (the symmetric
     start, and the clefting steps with ``method="quasi-static"``), ``"kinetic-damping"``
-    (default) or ``"fire"``, like ``--relaxation``. The end fittings' mass comes from the
+    (default), ``"fire"`` or ``"lbfgs"``, like ``--relaxation``. The end fittings' mass comes from the
     design's ``fittings.mass_kg`` (default 0). ``out``: a folder that receives
     ``cleft-test.mcap``, ``cleft-test_*.vtu`` + ``cleft-test.pvd``, the PNG figures and
     ``summary.json``. ``progress``: a callback, see the module docs.
