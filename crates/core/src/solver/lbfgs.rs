@@ -13,8 +13,10 @@
 //!   step), bodies' mass and inertia of the same masses, `γ = sᵀy / yᵀP⁻¹y` of the newest pair.
 //!   A direction that is not downhill (`dᵀr ≤ 0`) drops the history and takes `P⁻¹r`.
 //! - **Step cap.** `α ≤ 1`, and no free node moves more than [`CAP_FRACTION`] of its shortest
-//!   incident reference edge in one step (with self-contact the gap is 0.2 × that edge, so a
-//!   step crosses at most half the gap and the Verlet list sees every approach). A rigid body
+//!   incident reference edge in one step (with self-contact a node's gap is 0.2 × the
+//!   smallest altitude of its triangles, a little less than that edge on well-shaped
+//!   triangles, so a step crosses about half the gap, and the Verlet list's skin check sees
+//!   every approach). A rigid body
 //!   moves at most 10 × the smallest node cap and turns at most 0.01 rad per step (a fitting
 //!   carries a ring of film and tendon ends; the bounds keep its move of the same order as
 //!   theirs).
@@ -42,7 +44,7 @@ use crate::solver::Simulation;
 pub const HISTORY: usize = 8;
 
 /// Largest move of a free node in one step, as a fraction of its shortest incident reference
-/// edge (see the module docs: half the self-contact gap).
+/// edge (see the module docs: about half the self-contact gap).
 pub const CAP_FRACTION: f64 = 0.1;
 
 /// Secant moves back after an overshoot before the step is taken as it is.
