@@ -31,7 +31,8 @@ use crate::progress::Progress;
 pub enum MethodArg {
     /// Quasi-static relaxation (default).
     QuasiStatic,
-    /// Explicit dynamics with bulk viscosity.
+    /// Explicit dynamics with bulk viscosity, 30 s of analysis time per step (slow: at 12x2
+    /// about half a second of a step per wall minute, so an hour for the seed).
     Explicit,
 }
 

@@ -8,8 +8,8 @@ use cleft_core::Relaxation;
 /// names of [`Relaxation::name`]).
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum RelaxationArg {
-    /// Dynamic relaxation with kinetic damping (default: the method every documented figure
-    /// was computed with).
+    /// Dynamic relaxation with kinetic damping (default: every figure in the docs unless
+    /// labelled otherwise).
     KineticDamping,
     /// FIRE (Bitzek et al. 2006) on the same fictitious masses, with its published parameters.
     Fire,
