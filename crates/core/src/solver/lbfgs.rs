@@ -55,7 +55,6 @@ const CHUNK: usize = 4096;
 
 /// The L-BFGS state of one quasi-static step (buffers sized once, in [`Lbfgs::new`]).
 pub(crate) struct Lbfgs {
-    m: usize,
     n_node_dofs: usize,
     s: Vec<Vec<f64>>,
     y: Vec<Vec<f64>>,
@@ -73,6 +72,8 @@ pub(crate) struct Lbfgs {
     p_inv: Vec<f64>,
     /// Largest move per node in one step, m (0: tied or fixed).
     cap: Vec<f64>,
+    /// Largest translation of a rigid body in one step: 10 × the smallest node cap, m.
+    body_cap: f64,
     /// Per body: inverse mass and inverse inertia of the fictitious masses.
     body_p_inv: Vec<(f64, nalgebra::Matrix3<f64>)>,
     /// Per body: its 6 dofs' constrained flags.
@@ -84,7 +85,6 @@ pub(crate) struct Lbfgs {
     sigma0: f64,
     backtracks: u32,
     pending: bool,
-
     /// One partial sum per chunk of the vector operations.
     partials: Vec<f64>,
 }
@@ -169,7 +169,7 @@ impl Lbfgs {
                 h[i as usize] = h[i as usize].min(l);
             }
         }
-        let cap = h
+        let cap: Vec<f64> = h
             .iter()
             .enumerate()
             .map(|(a, &l)| {
@@ -180,6 +180,12 @@ impl Lbfgs {
                 }
             })
             .collect();
+        let body_cap = 10.0
+            * cap
+                .iter()
+                .copied()
+                .filter(|&c| c > 0.0)
+                .fold(f64::INFINITY, f64::min);
         let body_fixed = sim
             .constraints
             .bodies
@@ -193,14 +199,12 @@ impl Lbfgs {
                 f
             })
             .collect();
-        let hist = HISTORY;
         Lbfgs {
-            m: hist,
             n_node_dofs: 3 * nn,
-            s: vec![vec![0.0; n]; hist],
-            y: vec![vec![0.0; n]; hist],
-            rho: vec![0.0; hist],
-            a: vec![0.0; hist],
+            s: vec![vec![0.0; n]; HISTORY],
+            y: vec![vec![0.0; n]; HISTORY],
+            rho: vec![0.0; HISTORY],
+            a: vec![0.0; HISTORY],
             len: 0,
             head: 0,
             d: vec![0.0; n],
@@ -208,6 +212,7 @@ impl Lbfgs {
             r: vec![0.0; n],
             p_inv: vec![0.0; nn],
             cap,
+            body_cap,
             body_p_inv: vec![(0.0, nalgebra::Matrix3::zeros()); nb],
             body_fixed,
             body_d: vec![([0.0; 3], [0.0; 3]); nb],
@@ -272,34 +277,15 @@ impl Lbfgs {
         }
     }
 
+    /// The flat residual: `relax::residual` has already zeroed the constrained dofs, the tied
+    /// nodes and the bodies' constrained axes, so this is a copy.
     fn load_residual(&mut self, sim: &Simulation, body_r: &[([f64; 3], [f64; 3])]) {
         let nd = self.n_node_dofs;
-        let resid = &sim.ws.resid;
-        let mask = &sim.ws.mask;
-        self.r[..nd]
-            .par_chunks_mut(3 * 1024)
-            .enumerate()
-            .for_each(|(ci, rc)| {
-                let base = ci * 1024;
-                for k in 0..rc.len() / 3 {
-                    let a = base + k;
-                    let free = mask[a] & 16 == 0;
-                    for d in 0..3 {
-                        rc[3 * k + d] = if free { resid[a][d] } else { 0.0 };
-                    }
-                }
-            });
+        self.r[..nd].copy_from_slice(sim.ws.resid.as_flattened());
         for (b, (f, t)) in body_r.iter().enumerate() {
             let o = nd + 6 * b;
-            for k in 0..3 {
-                self.r[o + k] = f[k];
-                self.r[o + 3 + k] = t[k];
-            }
-            for k in 0..6 {
-                if self.body_fixed[b][k] {
-                    self.r[o + k] = 0.0;
-                }
-            }
+            self.r[o..o + 3].copy_from_slice(f);
+            self.r[o + 3..o + 6].copy_from_slice(t);
         }
     }
 
@@ -308,27 +294,11 @@ impl Lbfgs {
     fn move_by(&mut self, sim: &mut Simulation, h: f64) {
         let nd = self.n_node_dofs;
         let d = &self.d;
-        sim.state
-            .v
-            .par_chunks_mut(1024)
-            .enumerate()
-            .for_each(|(ci, vc)| {
-                let base = 3 * ci * 1024;
-                for k in 0..vc.len() {
-                    for c in 0..3 {
-                        vc[k][c] = d[base + 3 * k + c];
-                    }
-                }
-            });
-        for b in 0..self.body_d.len() {
+        sim.state.v.as_flattened_mut().copy_from_slice(&d[..nd]);
+        for (b, (v, w)) in self.body_d.iter_mut().enumerate() {
             let o = nd + 6 * b;
-            let mut v = [0.0; 3];
-            let mut w = [0.0; 3];
-            for k in 0..3 {
-                v[k] = d[o + k];
-                w[k] = d[o + 3 + k];
-            }
-            self.body_d[b] = (v, w);
+            v.copy_from_slice(&d[o..o + 3]);
+            w.copy_from_slice(&d[o + 3..o + 6]);
         }
         super::relax::move_all(sim, &self.body_d, h);
     }
@@ -368,9 +338,8 @@ impl Lbfgs {
             let sy = dot(&self.s[slot], &self.y[slot], &mut self.partials);
             if sy > 0.0 {
                 self.rho[slot] = 1.0 / sy;
-                self.head = (self.head + 1) % self.m;
-                self.len = (self.len + 1).min(self.m);
-            } else {
+                self.head = (self.head + 1) % HISTORY;
+                self.len = (self.len + 1).min(HISTORY);
             }
         }
         self.pending = false;
@@ -410,24 +379,16 @@ impl Lbfgs {
             })
             .reduce(|| 0.0, f64::max);
         let mut alpha: f64 = if ratio > 1.0 { 1.0 / ratio } else { 1.0 };
-        // bodies: translation within the smallest node cap's scale of the model
-        let cmin = self
-            .cap
-            .iter()
-            .copied()
-            .filter(|&c| c > 0.0)
-            .fold(f64::INFINITY, f64::min);
-        if cmin.is_finite() {
-            for b in 0..self.body_d.len() {
-                let o = nd + 6 * b;
-                let t = (d[o].powi(2) + d[o + 1].powi(2) + d[o + 2].powi(2)).sqrt();
-                if alpha * t > 10.0 * cmin {
-                    alpha = 10.0 * cmin / t;
-                }
-                let w = (d[o + 3].powi(2) + d[o + 4].powi(2) + d[o + 5].powi(2)).sqrt();
-                if alpha * w > 0.01 {
-                    alpha = 0.01 / w;
-                }
+        // bodies: translation within `body_cap`, rotation within 0.01 rad
+        for b in 0..self.body_d.len() {
+            let o = nd + 6 * b;
+            let t = (d[o].powi(2) + d[o + 1].powi(2) + d[o + 2].powi(2)).sqrt();
+            if alpha * t > self.body_cap {
+                alpha = self.body_cap / t;
+            }
+            let w = (d[o + 3].powi(2) + d[o + 4].powi(2) + d[o + 5].powi(2)).sqrt();
+            if alpha * w > 0.01 {
+                alpha = 0.01 / w;
             }
         }
         self.r0.copy_from_slice(&self.r);
@@ -442,9 +403,9 @@ impl Lbfgs {
     fn direction(&mut self) {
         let mut q = std::mem::take(&mut self.d);
         q.copy_from_slice(&self.r);
-        let newest = (self.head + self.m - 1) % self.m;
+        let newest = (self.head + HISTORY - 1) % HISTORY;
         for k in 0..self.len {
-            let i = (self.head + self.m - 1 - k) % self.m;
+            let i = (self.head + HISTORY - 1 - k) % HISTORY;
             self.a[i] = self.rho[i] * dot(&self.s[i], &q, &mut self.partials);
             axpy(-self.a[i], &self.y[i], &mut q);
         }
@@ -463,7 +424,7 @@ impl Lbfgs {
         };
         self.precondition(&q, &mut z, gamma);
         for k in (0..self.len).rev() {
-            let i = (self.head + self.m - 1 - k) % self.m;
+            let i = (self.head + HISTORY - 1 - k) % HISTORY;
             let b = self.rho[i] * dot(&self.y[i], &z, &mut self.partials);
             axpy(self.a[i] - b, &self.s[i], &mut z);
         }
