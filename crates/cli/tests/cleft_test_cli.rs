@@ -40,6 +40,8 @@ fn cleft_test_json_and_output_folder() {
         "delta_strain_energy_J",
         "delta_total_potential_J",
         "bottom_fitting_shift_m",
+        "seed_lobes_ingested",
+        "seed_intersections",
         "intersections",
         "converged",
         "wall_s",

@@ -62,6 +62,14 @@ fn clefting_test_of_the_48_lobe_flat_facet_balloon_runs_end_to_end_and_deploys()
         "seed moved the bottom fitting {} m sideways",
         s.seed_lateral_shift_m
     );
+    // the seed's own cleft, measured where the release starts: contact held the film apart
+    // there too, and the depth is a finite, non-negative count of lobes
+    assert_eq!(s.seed_intersections, 0);
+    assert!(
+        s.seed_lobes_ingested.is_finite() && s.seed_lobes_ingested >= 0.0,
+        "seed lobes {}",
+        s.seed_lobes_ingested
+    );
     assert_eq!(t.fields.x_sym.len(), t.fields.x_cleft.len());
     assert!(s.bottom_fitting_shift_m.is_finite());
     // a flat facet deploys

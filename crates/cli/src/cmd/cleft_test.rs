@@ -268,6 +268,10 @@ pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
             }
         );
         println!("  lobes ingested      {:.2}", s.lobes_ingested);
+        println!(
+            "  at the end of the seed: lobes ingested {:.2}, intersecting pairs {}",
+            s.seed_lobes_ingested, s.seed_intersections
+        );
         println!("  delta strain energy {:.3} J", s.delta_strain_energy_j);
         println!(
             "  delta gas potential {:.3} J (mean pressure {:.3} Pa)",

@@ -244,6 +244,16 @@ pub struct CleftTestSummary {
     /// Horizontal distance the free bottom fitting had moved at the end of the seeding step, m
     /// (how far the seed broke the symmetry).
     pub seed_lateral_shift_m: f64,
+    /// Lobes ingested at the end of the seeding step (the shape the release starts from), by
+    /// the rule of [`lobes_ingested`](Self::lobes_ingested). Why report it: the release keeps
+    /// or opens the cleft the seed made, and how deep that cleft was decides it (VALIDATION,
+    /// "the seed decides": on coarse nasa-b1 a 4.6-lobe seed deploys, a 14-lobe one stays).
+    /// 0 when the seed did not run (the symmetric start failed).
+    pub seed_lobes_ingested: f64,
+    /// Intersecting pairs of non-adjacent film triangles at the end of the seeding step: with
+    /// contact off, how far the seed's cleft was made by the film passing through itself.
+    /// 0 when the seed did not run.
+    pub seed_intersections: usize,
     /// Tendon force at the equator on the seam opposite the cleft, N.
     pub tendon_force_away_n: f64,
     /// Largest and smallest tendon force anywhere, N.
@@ -690,6 +700,7 @@ pub fn cleft_from_symmetric(
         .collect();
     let mut converged = steps.iter().all(|s| s.converged);
     let mut seed_lateral = 0.0;
+    let (mut seed_lobes, mut seed_intersections) = (0.0, 0);
     let mut seed_converged = false;
     let mut release_converged = false;
     if cfg.contact {
@@ -739,6 +750,11 @@ pub fn cleft_from_symmetric(
         )?;
         let p = body_position(&sim, b.bottom);
         seed_lateral = (p[0] - bottom_sym[0]).hypot(p[1] - bottom_sym[1]);
+        // The seed's cleft, measured as the final one is (`run` ends with an evaluation).
+        let seed_displacement =
+            cylindrical_displacements(&x_sym, &frame_sym, &sim.state.x, &frame_of(b, &sim)?);
+        seed_lobes = cleft_location(b, &cyl_sym, &seed_displacement).0;
+        seed_intersections = crate::contact::count_intersections(&sim.state.x, &b.mesh.triangles);
         iterations += s.iterations;
         converged &= s.converged;
         seed_converged = s.converged;
@@ -831,6 +847,8 @@ pub fn cleft_from_symmetric(
         delta_total_potential_j: (u_cleft + pot_cleft) - (u_sym + pot_sym),
         bottom_fitting_shift_m: shift,
         seed_lateral_shift_m: seed_lateral,
+        seed_lobes_ingested: seed_lobes,
+        seed_intersections,
         tendon_force_away_n: tendon_cleft.get(away_seam).map(mid_bar).unwrap_or(0.0),
         tendon_force_max_n: fmax,
         tendon_force_min_n: fmin,

@@ -263,7 +263,9 @@ class CleftTestResult:
     ``method``, ``relaxation``, ``V_sym_m3``, ``V_cleft_m3``, ``CF6`` (= (V_cleft/V_sym − 1)·100),
     ``clefted`` (CF6 > 0.8), ``lobes_ingested``, the strain energies and ``delta_strain_energy_J``,
     ``mean_pressure_pa``, ``delta_gas_potential_J``, ``delta_total_J``,
-    ``delta_total_potential_J``, ``bottom_fitting_shift_m``, the tendon forces
+    ``delta_total_potential_J``, ``bottom_fitting_shift_m``, the seed's state (the shape the
+    release starts from: ``seed_lateral_shift_m``, ``seed_lobes_ingested``,
+    ``seed_intersections``), the tendon forces
     (``tendon_force_away_n``, ``…_max_n``, ``…_min_n``), ``height_m``, ``max_radius_m``,
     ``intersections``, ``contact``, ``converged``, ``iterations``, ``wall_s``, the follow-up
     (``raised_…``, with ``raise_to``) and ``steps``.
