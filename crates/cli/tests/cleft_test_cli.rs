@@ -58,6 +58,15 @@ fn cleft_test_json_and_output_folder() {
         j["CF6"].as_f64().unwrap() > 0.8
     );
     assert_eq!(j["intersections"], 0);
+    // Every step says how much of its wall time the element and contact stages took.
+    for st in j["steps"].as_array().unwrap() {
+        let elem = st["element_force_s"].as_f64().unwrap();
+        let cont = st["contact"]["time_s"].as_f64().unwrap_or(0.0);
+        assert!(
+            elem >= 0.0 && elem + cont <= st["wall_s"].as_f64().unwrap(),
+            "{st}"
+        );
+    }
     for f in [
         "cleft-test.mcap",
         "cleft-test.pvd",

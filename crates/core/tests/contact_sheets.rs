@@ -216,6 +216,17 @@ fn pressurised_sheet_rests_on_a_fixed_sheet() {
         "{c:?}"
     );
     assert!(on.energies.contact > 0.0 && (on.energies.contact - c.energy).abs() == 0.0);
+    // The stage timers are parts of the step's wall time (reset at the step's start, so a
+    // timer carried over from an earlier step or counted twice would exceed it).
+    for r in [&r_off, &r_on] {
+        let contact_s = r.contact.map_or(0.0, |c| c.time_s);
+        assert!(
+            r.element_force_s > 0.0 && r.element_force_s + contact_s <= r.wall_s,
+            "element {} s + contact {contact_s} s vs wall {} s",
+            r.element_force_s,
+            r.wall_s
+        );
+    }
 }
 
 #[test]

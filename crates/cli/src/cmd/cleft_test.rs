@@ -283,6 +283,18 @@ pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
             s.tendon_force_away_n
         );
         println!("  intersections       {}", s.intersections);
+        // Where the clefting steps' time went (issue 5 compares the two stages).
+        let clefting = s
+            .steps
+            .iter()
+            .filter(|st| !st.name.starts_with("symmetric"));
+        let (elem, cont, broad) = clefting.fold((0.0, 0.0, 0.0), |(e, c, b), st| {
+            let (sc, sb) = st.contact.map_or((0.0, 0.0), |r| (r.time_s, r.broad_s));
+            (e + st.element_force_s, c + sc, b + sb)
+        });
+        println!(
+            "  clefting steps: element forces {elem:.1} s, contact {cont:.1} s (broad phase {broad:.1} s)"
+        );
         if !s.seed_converged && s.steps.iter().any(|st| st.name.starts_with("release")) {
             println!(
                 "  the seeding step did not converge; the release went on from its shape \

@@ -416,6 +416,7 @@ fn run(
         volume_m3: shape(b, &sim.state).volume_m3,
         strain_energy_j: strain_energy(b, sim).total_j,
         wall_s: t0.elapsed().as_secs_f64(),
+        element_force_s: report.element_force_s,
         contact: report.contact,
     })
 }

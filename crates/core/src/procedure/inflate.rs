@@ -103,6 +103,9 @@ pub struct InflateStep {
     pub strain_energy_j: f64,
     /// Wall time, s.
     pub wall_s: f64,
+    /// Of it, the element force stage (film and tendon internal forces, summed over every
+    /// evaluation of the step), s: compare with `contact.time_s`.
+    pub element_force_s: f64,
     /// Self-contact statistics of the step (list builds, candidates, time in the contact
     /// stage), when the simulation has a contact stage.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -312,6 +315,7 @@ pub fn inflate(
             volume_m3: shape(&balloon, &sim.state).volume_m3,
             strain_energy_j: strain_energy(&balloon, &sim).total_j,
             wall_s: report.wall_s,
+            element_force_s: report.element_force_s,
             contact: report.contact,
         });
         if !(ok && report.converged) {

@@ -6,6 +6,8 @@
 //! [`crate::model::NodeIncidence`] (parallel over node chunks). No element writes into a shared
 //! node array, so the result is the same bits for any thread count, and nothing is allocated.
 
+use std::time::Instant;
+
 use rayon::prelude::*;
 
 use crate::element::{BarOut, bar_kernel, film_kernel};
@@ -33,7 +35,9 @@ pub struct InternalSums {
 
 /// Evaluate every element and gather the internal forces into `fields.f_int`. With
 /// `viscous = true` the bulk viscosity uses `state.v` and the per-triangle coefficients in
-/// `ws.viscosity` (and `ws.b1` for bars).
+/// `ws.viscosity` (and `ws.b1` for bars). The wall time of the call (the element force stage)
+/// is added to `ws.element_time`, which the methods report per step
+/// ([`crate::StepReport::element_force_s`]), so the contact stage can be compared with it.
 pub fn internal_forces(
     model: &Model,
     state: &State,
@@ -41,6 +45,7 @@ pub fn internal_forces(
     ws: &mut Workspace,
     viscous: bool,
 ) -> InternalSums {
+    let started = Instant::now();
     let tri = &model.triangles;
     let x = &state.x;
     let v = &state.v;
@@ -125,6 +130,7 @@ pub fn internal_forces(
         s.bar += p[0];
         s.viscous_power += p[1];
     }
+    ws.element_time += started.elapsed();
     s
 }
 

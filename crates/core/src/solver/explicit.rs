@@ -98,6 +98,7 @@ pub(crate) fn run(
     let frame_every = (n_steps / set.frames.max(1) as u64).max(1);
     let progress_every = (n_steps / 200).max(1);
     crate::solver::contact_stage::begin_step(sim, step.contact, dt)?;
+    sim.ws.element_time = std::time::Duration::ZERO;
 
     let mut en = sim.energies;
     let mut balance_start: Option<f64> = None;
@@ -359,6 +360,7 @@ pub(crate) fn run(
         }),
         state_flips: 0,
         wall_s: wall.elapsed().as_secs_f64(),
+        element_force_s: sim.ws.element_time.as_secs_f64(),
         contact: crate::solver::contact_stage::report(sim),
     };
     obs.on_frame(&Frame {

@@ -149,6 +149,10 @@ pub struct StepReport {
     pub state_flips: u64,
     /// Wall time, s.
     pub wall_s: f64,
+    /// Of it, the element force stage (film and tendon internal forces, every evaluation of
+    /// the step), s: the cost the contact stage ([`contact_stage::ContactReport::time_s`]) is
+    /// measured against (issue 5).
+    pub element_force_s: f64,
     /// Self-contact statistics (`None` without a contact stage), see
     /// [`contact_stage::ContactReport`].
     pub contact: Option<contact_stage::ContactReport>,
@@ -176,6 +180,8 @@ pub struct Workspace {
     pub(crate) stress_tmp: Vec<Voigt>,
     pub(crate) axial_tmp: Vec<f64>,
     pub(crate) prev_state: Vec<FilmState>,
+    /// Wall time spent in [`assembly::internal_forces`] since the start of the step.
+    pub(crate) element_time: std::time::Duration,
 }
 
 impl Workspace {
@@ -198,6 +204,7 @@ impl Workspace {
             stress_tmp: vec![[0.0; 3]; model.n_triangles()],
             axial_tmp: vec![0.0; model.n_bars()],
             prev_state: vec![FilmState::Taut; model.n_triangles()],
+            element_time: std::time::Duration::ZERO,
         }
     }
 }

@@ -290,6 +290,7 @@ pub(crate) fn run(
     }
     sim.compile_masks();
     crate::solver::contact_stage::begin_step(sim, step.contact, 1.0)?;
+    sim.ws.element_time = std::time::Duration::ZERO;
     let t0 = sim.state.time;
     let t_end = t0 + step.duration;
     let total_cap = set.max_iterations * set.increments as u64;
@@ -571,6 +572,7 @@ fn make_report(
         energy_balance_error: None,
         state_flips: flips,
         wall_s: wall.elapsed().as_secs_f64(),
+        element_force_s: sim.ws.element_time.as_secs_f64(),
         contact: crate::solver::contact_stage::report(sim),
     }
 }
