@@ -22,8 +22,8 @@ import pytest
 import cleft
 
 ROOT = Path(__file__).resolve().parents[3]
-# wall-clock timings: the run time, and the contact stage's own time per step
-TIMINGS = {"wall_s", "time_s", "broad_s"}
+# wall-clock timings: the run time, and the element and contact stages' own time per step
+TIMINGS = {"wall_s", "element_force_s", "time_s", "broad_s"}
 
 
 @pytest.fixture(scope="module")

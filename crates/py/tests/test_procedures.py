@@ -214,7 +214,8 @@ def test_inflate_design_dict_is_the_same_run_as_the_file():
     b = cleft.inflate(d, resolution="12x2").summary
     strip = lambda s: {k: v for k, v in s.items() if k not in ("wall_s", "steps")}  # noqa: E731
     assert strip(a) == strip(b)
-    assert [dict(x, wall_s=0) for x in a["steps"]] == [dict(x, wall_s=0) for x in b["steps"]]
+    untimed = lambda st: dict(st, wall_s=0, element_force_s=0)  # noqa: E731
+    assert [untimed(x) for x in a["steps"]] == [untimed(x) for x in b["steps"]]
 
 
 def test_inflate_progress_and_overrides():

@@ -197,12 +197,12 @@ def test_sweep_on_dask_local_cluster():
 
 def _without_wall_time(summary):
     """A clefting-test summary without its wall-clock times (top level, per step, and the
-    contact stage's seconds per step), the only fields that may differ between two runs of the
-    same case."""
+    element and contact stages' seconds per step), the only fields that may differ between two
+    runs of the same case."""
     out = {k: v for k, v in summary.items() if k != "wall_s"}
     out["steps"] = []
     for st in summary["steps"]:
-        step = {k: v for k, v in st.items() if k != "wall_s"}
+        step = {k: v for k, v in st.items() if k not in ("wall_s", "element_force_s")}
         if "contact" in step:
             step["contact"] = {k: v for k, v in step["contact"].items() if k not in ("time_s", "broad_s")}
         out["steps"].append(step)

@@ -154,8 +154,9 @@ class InflateResult:
     of the full hull evaluated from the replicated positions), ``equator_tendon_force_N``,
     ``cyclic_asymmetry_m``, ``n_triangles`` (hull), ``n_triangles_solved``, ``converged``,
     ``iterations``, ``wall_s`` and ``steps`` (per step: ``name``, ``converged``, ``iterations``,
-    ``residual``, ``volume_m3``, ``strain_energy_j``, ``wall_s``, and ``contact`` — list builds,
-    candidates, seconds in the contact stage — when the run has self-contact).
+    ``residual``, ``volume_m3``, ``strain_energy_j``, ``wall_s``, ``element_force_s`` — the
+    seconds of it in the element force stage — and ``contact`` — list builds, candidates,
+    seconds in the contact stage — when the run has self-contact).
 
     Arrays of the full hull at the end (for a sector run: replicated by rotation and mirroring
     and evaluated once as a hull model): ``initial_positions``, ``positions`` (n, 3) m;
