@@ -47,6 +47,17 @@ pub struct RecordObserver {
     state: Vec<u8>,
     bar_force: Vec<f64>,
     sigma1: Vec<f64>,
+    /// Green–Lagrange strain `(E11, E22, γ12)` of each film triangle (VTU `green_strain`).
+    strain: Vec<[f64; 3]>,
+    /// Strain energy of each film triangle and of each bar, J (VTU `strain_energy`: the cells
+    /// sum to the run's strain energy, so colouring by it shows where that energy sits).
+    tri_energy: Vec<f64>,
+    bar_energy: Vec<f64>,
+    /// Film strain energy per unit reference area, J/m² (VTU `strain_energy_density`: free of
+    /// the mesh's grading, which `strain_energy` per cell is not).
+    energy_density: Vec<f64>,
+    /// `1 / A0` of each film triangle, m⁻² (from the model at creation).
+    inv_area0: Vec<f64>,
     /// Out-of-balance force per node, `f_ext − f_int + reaction` (N): zero at equilibrium
     /// except on nodes tied to a rigid fitting (they carry their share of the fitting's
     /// balance); where a relaxation stalls, this shows where (VTU point field `out_of_balance`).
@@ -106,6 +117,11 @@ impl RecordObserver {
             state: vec![0; model.n_triangles()],
             bar_force: vec![0.0; model.n_bars()],
             sigma1: vec![0.0; model.n_triangles()],
+            strain: vec![[0.0; 3]; model.n_triangles()],
+            tri_energy: vec![0.0; model.n_triangles()],
+            bar_energy: vec![0.0; model.n_bars()],
+            energy_density: vec![0.0; model.n_triangles()],
+            inv_area0: model.triangles.area0.iter().map(|a| 1.0 / a).collect(),
             out_of_balance: vec![[0.0; 3]; model.n_nodes()],
             error: None,
             step_name: String::new(),
@@ -174,9 +190,13 @@ impl Observer for RecordObserver {
             self.stress[i] = o.stress;
             self.state[i] = o.state as u8;
             self.sigma1[i] = crate::element::stress::principal(o.stress)[0];
+            self.strain[i] = o.strain;
+            self.tri_energy[i] = o.energy;
+            self.energy_density[i] = o.energy * self.inv_area0[i];
         }
         for (i, o) in f.fields.bar.iter().enumerate() {
             self.bar_force[i] = o.axial;
+            self.bar_energy[i] = o.energy;
         }
         let step = self.frames;
         if let Some(m) = &mut self.mcap {
@@ -215,8 +235,14 @@ impl Observer for RecordObserver {
                 Field::triple("pk2_stress", &self.stress),
                 Field::scalar("sigma1", &self.sigma1),
                 Field::u8("state", &self.state),
+                Field::triple("green_strain", &self.strain),
+                Field::scalar("strain_energy", &self.tri_energy),
+                Field::scalar("strain_energy_density", &self.energy_density),
             ];
-            let bars = [Field::scalar("axial_force", &self.bar_force)];
+            let bars = [
+                Field::scalar("axial_force", &self.bar_force),
+                Field::scalar("strain_energy", &self.bar_energy),
+            ];
             let fl = f.fields;
             for (i, o) in self.out_of_balance.iter_mut().enumerate() {
                 *o = [0, 1, 2].map(|d| fl.f_ext[i][d] - fl.f_int[i][d] + fl.reaction[i][d]);

@@ -83,6 +83,53 @@ def test_result_arrays():
     assert r.to_dict() == r.summary and r.to_dict() is not r.summary
 
 
+def _isotropic_energies(x0, x, tris, young, nu, thickness):
+    """Green strain of each triangle from its flat reference corners ``x0`` (z = 0) and current
+    corners ``x``, and its strain energy under the mixed Miller–Hedgepeth law (PHYSICS.md §3):
+    slack when ε1 ≤ 0, wrinkled (uniaxial, ½·E·ε1²) when σ2 = E(ε2 + ν ε1)/(1 − ν²) ≤ 0, taut
+    (plane stress) otherwise; times t·A0. Returns (energy J, trace, determinant of E)."""
+    d = np.stack([x0[tris[:, 1], :2] - x0[tris[:, 0], :2], x0[tris[:, 2], :2] - x0[tris[:, 0], :2]], axis=2)
+    dx = np.stack([x[tris[:, 1]] - x[tris[:, 0]], x[tris[:, 2]] - x[tris[:, 0]]], axis=2)
+    f = dx @ np.linalg.inv(d)
+    e = 0.5 * (np.transpose(f, (0, 2, 1)) @ f - np.eye(2))
+    e2, e1 = np.linalg.eigvalsh(e).T
+    taut = (e1 > 0) & (e2 + nu * e1 > 0)
+    wrinkled = (e1 > 0) & ~taut
+    w = np.where(taut, young / (2 * (1 - nu * nu)) * (e1**2 + e2**2 + 2 * nu * e1 * e2), 0.0)
+    w = np.where(wrinkled, 0.5 * young * e1**2, w)
+    area0 = 0.5 * np.abs(np.linalg.det(d))
+    return w * thickness * area0, e[:, 0, 0] + e[:, 1, 1], np.linalg.det(e), area0
+
+
+def test_shear_vtu_carries_each_cells_strain_energy_and_green_strain(tmp_path):
+    """The VTU cell fields `strain_energy` (J), `strain_energy_density` (J/m² of reference
+    area) and `green_strain` (E11, E22, γ12) against a recomputation here from the positions and
+    the flat reference sheet with the isotropic law of the Wong–Pellegrino sheet (E = 3530 MPa,
+    ν = 0.33, t = 25 µm): per cell, summing to the summary's strain energy, and in the central
+    tension field near the exact density t·E·ε1²/2 (ε1 of REFERENCE.md's simple shear)."""
+    import meshio
+
+    r = cleft.shear(triangles=COARSE, out=tmp_path)
+    m = meshio.read(sorted(tmp_path.glob("shear_*.vtu"))[-1])
+    np.testing.assert_allclose(m.points, r.positions, rtol=0, atol=1e-12)
+    tris = m.cells_dict["triangle"]
+    w, tr, det, area0 = _isotropic_energies(r.reference_positions, m.points, tris, 3530e6, 0.33, 25e-6)
+    (cell_w,) = m.cell_data["strain_energy"]
+    np.testing.assert_allclose(cell_w, w, rtol=1e-9, atol=1e-12 * w.max())
+    assert cell_w.sum() * 1e3 == pytest.approx(r.summary["strain_energy_mJ"], rel=1e-9)
+    (density,) = m.cell_data["strain_energy_density"]
+    np.testing.assert_allclose(density, w / area0, rtol=1e-9, atol=1e-12 * (w / area0).max())
+    # the strain in the element's own frame: compare the invariants (γ12 = 2·E12)
+    (g,) = m.cell_data["green_strain"]
+    np.testing.assert_allclose(g[:, 0] + g[:, 1], tr, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(g[:, 0] * g[:, 1] - 0.25 * g[:, 2] ** 2, det, rtol=0, atol=1e-14)
+    # central third of the mid-height band: the uniform tension field
+    c = r.reference_positions[tris].mean(axis=1)
+    mid = (np.abs(c[:, 0] - 0.19) < 0.38 / 6) & (np.abs(c[:, 1] - 0.064) < 0.128 / 6)
+    e1 = exact_sigma1_mpa() / 3530.0
+    assert np.median(density[mid]) == pytest.approx(0.5 * 3530e6 * e1**2 * 25e-6, rel=1e-2)
+
+
 def test_progress_callback_is_called():
     seen = []
     r = cleft.shear(triangles=COARSE, method="explicit", progress=seen.append)
