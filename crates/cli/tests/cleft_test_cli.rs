@@ -74,6 +74,7 @@ fn cleft_test_json_and_output_folder() {
         "summary.json",
         "meridional_stress.png",
         "hoop_stress.png",
+        "strain_energy_density.png",
         "delta_r.png",
         "tendon_forces.png",
         "energy_history.png",

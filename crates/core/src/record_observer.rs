@@ -56,8 +56,8 @@ pub struct RecordObserver {
     /// Film strain energy per unit reference area, J/m² (VTU `strain_energy_density`: free of
     /// the mesh's grading, which `strain_energy` per cell is not).
     energy_density: Vec<f64>,
-    /// `1 / A0` of each film triangle, m⁻² (from the model at creation).
-    inv_area0: Vec<f64>,
+    /// Reference area `A0` of each film triangle, m² (from the model at creation).
+    area0: Vec<f64>,
     /// Out-of-balance force per node, `f_ext − f_int + reaction` (N): zero at equilibrium
     /// except on nodes tied to a rigid fitting (they carry their share of the fitting's
     /// balance); where a relaxation stalls, this shows where (VTU point field `out_of_balance`).
@@ -121,7 +121,7 @@ impl RecordObserver {
             tri_energy: vec![0.0; model.n_triangles()],
             bar_energy: vec![0.0; model.n_bars()],
             energy_density: vec![0.0; model.n_triangles()],
-            inv_area0: model.triangles.area0.iter().map(|a| 1.0 / a).collect(),
+            area0: model.triangles.area0.clone(),
             out_of_balance: vec![[0.0; 3]; model.n_nodes()],
             error: None,
             step_name: String::new(),
@@ -192,7 +192,8 @@ impl Observer for RecordObserver {
             self.sigma1[i] = crate::element::stress::principal(o.stress)[0];
             self.strain[i] = o.strain;
             self.tri_energy[i] = o.energy;
-            self.energy_density[i] = o.energy * self.inv_area0[i];
+            // as `measure::strain_energy_density` computes it (the same bits)
+            self.energy_density[i] = o.energy / self.area0[i];
         }
         for (i, o) in f.fields.bar.iter().enumerate() {
             self.bar_force[i] = o.axial;

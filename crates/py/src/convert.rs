@@ -111,6 +111,7 @@ pub struct FilmArrays {
     cauchy_local: Vec<f64>,
     state: Vec<u8>,
     angle: Vec<f64>,
+    energy_density: Vec<f64>,
 }
 
 impl FilmArrays {
@@ -123,17 +124,19 @@ impl FilmArrays {
             cauchy_local: st.iter().flat_map(|s| s.cauchy_local).collect(),
             state: st.iter().map(|s| s.state as u8).collect(),
             angle: st.iter().map(|s| s.angle).collect(),
+            energy_density: cleft_core::measure::strain_energy_density(sim),
         }
     }
 
     /// Put `stress_pk2` (m, 3), `principal_pk2` (m, 2), `stress_cauchy_local` (m, 3), `state`
-    /// (m,) uint8 and `angle` (m,) into `d`.
+    /// (m,) uint8, `angle` (m,) and `strain_energy_density` (m,) J/m² into `d`.
     pub fn into_dict(self, py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<()> {
         d.set_item("stress_pk2", matrix(py, self.pk2, 3))?;
         d.set_item("principal_pk2", matrix(py, self.pk2_principal, 2))?;
         d.set_item("stress_cauchy_local", matrix(py, self.cauchy_local, 3))?;
         d.set_item("state", vector(py, self.state))?;
         d.set_item("angle", vector(py, self.angle))?;
+        d.set_item("strain_energy_density", vector(py, self.energy_density))?;
         Ok(())
     }
 }

@@ -119,6 +119,8 @@ def test_shear_vtu_carries_each_cells_strain_energy_and_green_strain(tmp_path):
     assert cell_w.sum() * 1e3 == pytest.approx(r.summary["strain_energy_mJ"], rel=1e-9)
     (density,) = m.cell_data["strain_energy_density"]
     np.testing.assert_allclose(density, w / area0, rtol=1e-9, atol=1e-12 * (w / area0).max())
+    # the same density handed to numpy with the result
+    np.testing.assert_array_equal(r.strain_energy_density, density)
     # the strain in the element's own frame: compare the invariants (γ12 = 2·E12)
     (g,) = m.cell_data["green_strain"]
     np.testing.assert_allclose(g[:, 0] + g[:, 1], tr, rtol=0, atol=1e-12)

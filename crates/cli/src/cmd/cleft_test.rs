@@ -330,8 +330,9 @@ pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
 }
 
 /// `end-states.pvd` with two frames — the symmetric state (time 0) and the end of the test (time
-/// 1) — carrying the true meridional and hoop stress per triangle, so both end states open in
-/// ParaView whatever the recording's frame thinning kept.
+/// 1) — carrying the true meridional and hoop stress and the film strain energy density per
+/// triangle, so both end states open in ParaView whatever the recording's frame thinning kept
+/// (the difference of the two densities shows where a cleft costs strain energy).
 fn write_end_states(
     test: &cleft_core::cleft_test::CleftTest,
     dir: &std::path::Path,
@@ -344,15 +345,19 @@ fn write_end_states(
     };
     let mut series = VtuSeries::create(dir, "end-states", topo)?;
     let f = &test.fields;
-    for (k, (x, stress)) in [(&f.x_sym, &f.stress_sym), (&f.x_cleft, &f.stress_cleft)]
-        .into_iter()
-        .enumerate()
+    for (k, (x, stress, density)) in [
+        (&f.x_sym, &f.stress_sym, &f.energy_density_sym),
+        (&f.x_cleft, &f.stress_cleft, &f.energy_density_cleft),
+    ]
+    .into_iter()
+    .enumerate()
     {
         let merid: Vec<f64> = stress.iter().map(|s| s[0]).collect();
         let hoop: Vec<f64> = stress.iter().map(|s| s[1]).collect();
         let film = [
             Field::scalar("sigma_meridional_Pa", &merid),
             Field::scalar("sigma_hoop_Pa", &hoop),
+            Field::scalar("strain_energy_density_J_m2", density),
         ];
         series.write_frame(k as f64, k as u64, x, &[], &film, &[])?;
     }

@@ -1,6 +1,6 @@
 //! PNG figures of a clefting test: unwrapped θ–z maps (θ and z of each material point in the
 //! symmetric state, so the surface is unrolled the same way for every run) of the meridional
-//! and hoop true stress and of `Δr` at the end, the tendon forces along the cleft seam and the
+//! and hoop true stress, of the film strain energy density and of `Δr` at the end, the tendon forces along the cleft seam and the
 //! seam opposite it, and the energy history of the test.
 
 use std::path::{Path, PathBuf};
@@ -100,6 +100,21 @@ pub fn write_figures(t: &CleftTest, dir: &Path) -> Result<Vec<PathBuf>> {
         &te,
         &ze,
         &hoop,
+    )?;
+    // log10: the density spans decades (≈ 1e-3 J/m² in a symmetric hull, 1e-2–1 where a
+    // cleft shears the gores); floored at 1e-6 J/m² so slack film stays on the scale.
+    let log_density: Vec<f64> = f
+        .energy_density_cleft
+        .iter()
+        .map(|d| d.max(1e-6).log10())
+        .collect();
+    map(
+        "strain_energy_density.png",
+        "Film strain energy density at the end (log10)",
+        "log10 J/m^2",
+        &te,
+        &ze,
+        &log_density,
     )?;
     map(
         "delta_r.png",

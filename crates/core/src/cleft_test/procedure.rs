@@ -46,7 +46,9 @@ use crate::error::{CoreError, Result};
 use crate::external::Gravity;
 use crate::geometry::{Design, Resolution};
 use crate::loads::HydrostaticPressure;
-use crate::measure::{counted_once_volume, shape, strain_energy, stress_fields, tendon_forces};
+use crate::measure::{
+    counted_once_volume, shape, strain_energy, strain_energy_density, stress_fields, tendon_forces,
+};
 use crate::observer::Observer;
 use crate::procedure::inflate::{InflateConfig, Symmetry, inflate};
 use crate::procedure::step::{ExplicitSettings, RelaxSettings, Relaxation, Step};
@@ -316,6 +318,11 @@ pub struct CleftFields {
     pub stress_cleft: Vec<[f64; 2]>,
     /// The same in the symmetric state, Pa.
     pub stress_sym: Vec<[f64; 2]>,
+    /// Film strain energy per unit reference area of every triangle at the end, J/m²
+    /// ([`strain_energy_density`]).
+    pub energy_density_cleft: Vec<f64>,
+    /// The same in the symmetric state, J/m².
+    pub energy_density_sym: Vec<f64>,
     /// Tendon force per seam, bottom to top, at the end, N.
     pub tendon_force_cleft: Vec<Vec<f64>>,
     /// Tendon force per seam in the symmetric state, N.
@@ -690,6 +697,7 @@ pub fn cleft_from_symmetric(
     let u_sym = strain_energy(b, &sim).total_j;
     let pot_sym = sim.load_potential();
     let stress_sym = stress_fields(&sim);
+    let energy_density_sym = strain_energy_density(&sim);
     let tendon_sym = tendon_forces(b, &sim);
     let bottom_sym = body_position(&sim, b.bottom);
     let cyl_sym: Vec<[f64; 3]> = x_sym
@@ -902,6 +910,8 @@ pub fn cleft_from_symmetric(
         displacement,
         stress_cleft: stress_fields(&sim),
         stress_sym,
+        energy_density_cleft: strain_energy_density(&sim),
+        energy_density_sym,
         tendon_force_cleft: tendon_cleft,
         tendon_force_sym: tendon_sym,
         cleft_seam,

@@ -37,6 +37,19 @@ pub fn stress_fields(sim: &Simulation) -> Vec<[f64; 2]> {
         .collect()
 }
 
+/// Film strain energy per unit reference area of every triangle at the last force evaluation,
+/// J/m²: `W_e / A0_e` with `W_e = A0·t·½S:E` the element's energy. Unlike the energy per
+/// triangle it does not follow the mesh's grading (slivers at the fittings, wide triangles at
+/// the equator), so a map of it shows where the film is strained.
+pub fn strain_energy_density(sim: &Simulation) -> Vec<f64> {
+    sim.fields
+        .tri
+        .iter()
+        .zip(&sim.model.triangles.area0)
+        .map(|(t, a)| t.energy / a)
+        .collect()
+}
+
 /// Axial force (N) along every tendon, bottom to top, one value per bar; in a sector the
 /// half-tendon's force is doubled back to the whole tendon's.
 pub fn tendon_forces(b: &Balloon, sim: &Simulation) -> Vec<Vec<f64>> {

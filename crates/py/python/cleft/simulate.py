@@ -63,7 +63,8 @@ class ShearResult:
     (n, 3) m; ``triangles`` (m, 3) uint32; ``stress_pk2`` (m, 3) ``(S11, S22, S12)`` Pa in
     material axes; ``principal_pk2`` (m, 2) ``(S_I, S_II)`` Pa; ``stress_cauchy_local`` (m, 3) Pa
     in the element's local frame; ``state`` (m,) uint8 (0 taut, 1 wrinkled, 2 slack); ``angle``
-    (m,) rad, major stress / wrinkle direction from material axis 1. ``history``: arrays
+    (m,) rad, major stress / wrinkle direction from material axis 1; ``strain_energy_density``
+    (m,) J/m², each triangle's strain energy per unit reference area. ``history``: arrays
     ``time``, ``displacement``, ``shear_force``, ``strain_energy``, ``kinetic_energy`` at every
     frame. ``segments``: strain energy and shear force at the end of each segment (``ramp``,
     ``hold``, ``unload``). ``corners``: per corner (bottom-left, bottom-right, top-right,
@@ -80,6 +81,7 @@ class ShearResult:
     stress_cauchy_local: np.ndarray
     state: np.ndarray
     angle: np.ndarray
+    strain_energy_density: np.ndarray
     history: Dict[str, np.ndarray]
     segments: Dict[str, Dict[str, float]]
     corners: List[Dict[str, Any]]
@@ -163,8 +165,8 @@ class InflateResult:
     ``triangles`` (m, 3) and ``bars`` (b, 2) uint32; the film stresses ``stress_pk2`` (m, 3) in
     the element axes (1 meridional, 2 hoop), ``principal_pk2`` (m, 2), ``stress_cauchy_local``
     (m, 3) ``(σ_mm, σ_hh, σ_mh)`` Pa, ``state`` (m,) uint8 (0 taut, 1 wrinkled, 2 slack),
-    ``angle`` (m,) rad. ``tendon_forces``: per tendon (seam), the axial force (N) of every bar
-    from bottom to top.
+    ``angle`` (m,) rad, ``strain_energy_density`` (m,) J/m² (energy per unit reference area).
+    ``tendon_forces``: per tendon (seam), the axial force (N) of every bar from bottom to top.
     """
 
     summary: Dict[str, Any]
@@ -177,6 +179,7 @@ class InflateResult:
     stress_cauchy_local: np.ndarray
     state: np.ndarray
     angle: np.ndarray
+    strain_energy_density: np.ndarray
     tendon_forces: List[np.ndarray]
     out: Optional[Path] = None
     files: List[Path] = field(default_factory=list)
@@ -276,7 +279,7 @@ class CleftTestResult:
     symmetric state; ``dz``, ``dr`` (m) and ``dtheta`` (rad) (n,) at the end relative to the
     symmetric state, each about its own fitting axis; ``triangles`` (m, 3), ``bars`` (b, 2);
     the film stresses at the end (``stress_pk2``, ``principal_pk2``, ``stress_cauchy_local``,
-    ``state``, ``angle``, as in :class:`InflateResult`); ``stress_true`` and
+    ``state``, ``angle``, ``strain_energy_density``, as in :class:`InflateResult`); ``stress_true`` and
     ``symmetric_stress_true`` (m, 2) true ``(σ_meridional, σ_hoop)`` Pa; ``tendon_forces`` and
     ``symmetric_tendon_forces``: per seam, bottom to top, N; ``cleft_seam``, ``away_seam``: the
     seam nearest the cleft and the one opposite; ``energy_history`` (k, 3): iteration, strain
@@ -297,6 +300,7 @@ class CleftTestResult:
     stress_cauchy_local: np.ndarray
     state: np.ndarray
     angle: np.ndarray
+    strain_energy_density: np.ndarray
     stress_true: np.ndarray
     symmetric_stress_true: np.ndarray
     tendon_forces: List[np.ndarray]
