@@ -1,7 +1,7 @@
 //! PNG figures of a clefting test: unwrapped θ–z maps (θ and z of each material point in the
 //! symmetric state, so the surface is unrolled the same way for every run) of the meridional
-//! and hoop true stress, of the film strain energy density and of `Δr` at the end, the tendon forces along the cleft seam and the
-//! seam opposite it, and the energy history of the test.
+//! and hoop true stress, of the film strain energy density and of `Δr` at the end, the tendon
+//! forces along the cleft seam and the seam opposite it, and the energy history of the test.
 
 use std::path::{Path, PathBuf};
 
