@@ -189,15 +189,9 @@ impl Observer for RecordObserver {
         for (i, o) in f.fields.tri.iter().enumerate() {
             self.stress[i] = o.stress;
             self.state[i] = o.state as u8;
-            self.sigma1[i] = crate::element::stress::principal(o.stress)[0];
-            self.strain[i] = o.strain;
-            self.tri_energy[i] = o.energy;
-            // as `measure::strain_energy_density` computes it (the same bits)
-            self.energy_density[i] = o.energy / self.area0[i];
         }
         for (i, o) in f.fields.bar.iter().enumerate() {
             self.bar_force[i] = o.axial;
-            self.bar_energy[i] = o.energy;
         }
         let step = self.frames;
         if let Some(m) = &mut self.mcap {
@@ -232,6 +226,21 @@ impl Observer for RecordObserver {
         if let Some(v) = &mut self.vtu
             && self.frames % self.vtu_every as u64 == 0
         {
+            // the fields only the VTU frames carry, filled only for them
+            let fl = f.fields;
+            for (i, o) in fl.tri.iter().enumerate() {
+                self.sigma1[i] = crate::element::stress::principal(o.stress)[0];
+                self.strain[i] = o.strain;
+                self.tri_energy[i] = o.energy;
+            }
+            crate::measure::strain_energy_density_into(
+                &fl.tri,
+                &self.area0,
+                &mut self.energy_density,
+            );
+            for (b, o) in self.bar_energy.iter_mut().zip(&fl.bar) {
+                *b = o.energy;
+            }
             let film = [
                 Field::triple("pk2_stress", &self.stress),
                 Field::scalar("sigma1", &self.sigma1),
@@ -244,7 +253,6 @@ impl Observer for RecordObserver {
                 Field::scalar("axial_force", &self.bar_force),
                 Field::scalar("strain_energy", &self.bar_energy),
             ];
-            let fl = f.fields;
             for (i, o) in self.out_of_balance.iter_mut().enumerate() {
                 *o = [0, 1, 2].map(|d| fl.f_ext[i][d] - fl.f_int[i][d] + fl.reaction[i][d]);
             }

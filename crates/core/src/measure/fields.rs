@@ -1,6 +1,7 @@
 //! Stress fields, tendon forces and strain energies.
 
 use crate::balloon::Balloon;
+use crate::element::FilmOut;
 use crate::solver::Simulation;
 use serde::Serialize;
 
@@ -42,12 +43,17 @@ pub fn stress_fields(sim: &Simulation) -> Vec<[f64; 2]> {
 /// triangle it does not follow the mesh's grading (slivers at the fittings, wide triangles at
 /// the equator), so a map of it shows where the film is strained.
 pub fn strain_energy_density(sim: &Simulation) -> Vec<f64> {
-    sim.fields
-        .tri
-        .iter()
-        .zip(&sim.model.triangles.area0)
-        .map(|(t, a)| t.energy / a)
-        .collect()
+    let mut out = vec![0.0; sim.fields.tri.len()];
+    strain_energy_density_into(&sim.fields.tri, &sim.model.triangles.area0, &mut out);
+    out
+}
+
+/// [`strain_energy_density`] of the film results `tri` with reference areas `area0` (m²), into
+/// `out` (J/m², one per triangle): the recorder's VTU field, without allocating per frame.
+pub fn strain_energy_density_into(tri: &[FilmOut], area0: &[f64], out: &mut [f64]) {
+    for ((d, t), a) in out.iter_mut().zip(tri).zip(area0) {
+        *d = t.energy / a;
+    }
 }
 
 /// Axial force (N) along every tendon, bottom to top, one value per bar; in a sector the

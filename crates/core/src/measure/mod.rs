@@ -9,7 +9,8 @@ pub mod overclosed;
 pub mod shape;
 
 pub use fields::{
-    StrainEnergy, strain_energy, strain_energy_density, stress_fields, tendon_forces,
+    StrainEnergy, strain_energy, strain_energy_density, strain_energy_density_into, stress_fields,
+    tendon_forces,
 };
 pub use overclosed::{CountedOnce, counted_once_of_triangles, counted_once_volume};
 pub use shape::{Shape, cyclic_asymmetry, enclosed_volume, shape};
