@@ -7,6 +7,7 @@
 //! deterministic for any thread count (see [`crate::solver::assembly::gather_triangle_forces`]
 //! for the per-element-buffer + fixed-order gather pattern used by the film itself).
 
+use crate::loads::TrianglePressure;
 use crate::model::Model;
 use crate::rigid::{BodyLoad, BodyState};
 
@@ -46,6 +47,25 @@ pub trait ExternalLoad: Send + Sync {
     /// out-of-balance test (true for pressure and gravity, false for contact penalties).
     fn is_applied_load(&self) -> bool {
         true
+    }
+    /// The load's film-triangle part as a [`TrianglePressure`], for the force assembly to
+    /// evaluate inside its element pass; `None` (the default) for a load without one. A load
+    /// that returns `Some` must implement [`ExternalLoad::add_forces_except_triangles`].
+    fn triangle_pressure(&self, _ctx: &LoadContext<'_>) -> Option<TrianglePressure<'_>> {
+        None
+    }
+    /// Everything [`ExternalLoad::add_forces`] adds except the triangle part that
+    /// [`ExternalLoad::triangle_pressure`] returned (the assembly has gathered that into `f`
+    /// already). Called only for loads whose `triangle_pressure` is `Some`; the default, for
+    /// loads without a triangle part, is never called.
+    fn add_forces_except_triangles(
+        &mut self,
+        _ctx: &LoadContext<'_>,
+        _x: &[[f64; 3]],
+        _f: &mut [[f64; 3]],
+        _body: &mut [BodyLoad],
+    ) {
+        unreachable!("{}: no triangle part to leave out", self.name())
     }
 }
 

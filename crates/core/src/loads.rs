@@ -17,6 +17,11 @@
 //!
 //! Parallel and deterministic: per-triangle forces are computed in parallel into a buffer owned by
 //! the load (no allocation per call) and gathered per node in the model's fixed incidence order.
+//! When the pressure is the first load to add to the external forces (as in every procedure),
+//! the solver loops do not call that path: the force assembly evaluates the same
+//! [`TrianglePressure::force`] inside its element pass and sums it in its own gather
+//! (`solver::assembly::forces`), which saves a pass over the triangles, a gather and the
+//! clearing of the external forces per evaluation, with the same bits.
 
 use rayon::prelude::*;
 
@@ -80,14 +85,99 @@ impl HydrostaticPressure {
         self
     }
 
-    #[inline]
-    fn pressure(&self, factor: f64, z: f64, z_d: f64) -> f64 {
-        factor * (self.dp_bottom + self.gradient * (z - z_d))
+    /// The film part of the load at `ctx`: the per-triangle force `Δp(z_c)·a/3` on each corner
+    /// ([`TrianglePressure::force`]).
+    pub fn triangle_part(&self, ctx: &LoadContext<'_>) -> TrianglePressure<'_> {
+        TrianglePressure {
+            factor: ctx.factor,
+            dp_bottom: self.dp_bottom,
+            gradient: self.gradient,
+            z_d: ctx.bodies[self.datum_body].position[2],
+            off_below: self.off_below,
+            active: &self.film_active,
+        }
     }
 
+    /// The fitting discs' part: force and torque on their bodies.
+    fn add_disc_forces(&self, ctx: &LoadContext<'_>, x: &[[f64; 3]], body: &mut [BodyLoad]) {
+        let tp = self.triangle_part(ctx);
+        for (bi, fan) in &self.discs {
+            let c = ctx.bodies[*bi].position;
+            let mut force = [0.0; 3];
+            let mut torque = [0.0; 3];
+            for [a, b] in fan {
+                let (pa, pb) = (x[*a as usize], x[*b as usize]);
+                let zc = (c[2] + pa[2] + pb[2]) / 3.0;
+                if !tp.on(zc) {
+                    continue;
+                }
+                let p = tp.dp(zc);
+                let av = area_vector(c, pa, pb);
+                let fr = [p * av[0], p * av[1], p * av[2]];
+                let arm = [
+                    (pa[0] + pb[0] - 2.0 * c[0]) / 3.0,
+                    (pa[1] + pb[1] - 2.0 * c[1]) / 3.0,
+                    (pa[2] + pb[2] - 2.0 * c[2]) / 3.0,
+                ];
+                for k in 0..3 {
+                    force[k] += fr[k];
+                }
+                torque[0] += arm[1] * fr[2] - arm[2] * fr[1];
+                torque[1] += arm[2] * fr[0] - arm[0] * fr[2];
+                torque[2] += arm[0] * fr[1] - arm[1] * fr[0];
+            }
+            for k in 0..3 {
+                body[*bi].force[k] += force[k];
+                body[*bi].torque[k] += torque[k];
+            }
+        }
+    }
+}
+
+/// The film part of a [`HydrostaticPressure`] at one evaluation: what a film triangle's corners
+/// get, `Δp(z_c)·a/3` each (module docs), as a value the force assembly can evaluate inside its
+/// element pass (`solver::assembly`, the fused path: one pass over the triangles and one gather
+/// instead of two of each; the same formula and the same order of additions, so the same bits).
+#[derive(Clone, Copy, Debug)]
+pub struct TrianglePressure<'a> {
+    /// The load's amplitude value.
+    pub factor: f64,
+    /// `Δp_D`, Pa.
+    pub dp_bottom: f64,
+    /// `b`, Pa/m.
+    pub gradient: f64,
+    /// Current height of the datum (the bottom fitting's centre), m.
+    pub z_d: f64,
+    /// No pressure on triangles whose centroid is below this height.
+    pub off_below: Option<f64>,
+    /// Per film triangle: pressure on (true) or off.
+    pub active: &'a [bool],
+}
+
+impl TrianglePressure<'_> {
+    /// `Δp(z) = factor·(Δp_D + b·(z − z_D))`, Pa.
     #[inline]
-    fn on(&self, zc: f64) -> bool {
+    pub fn dp(&self, z: f64) -> f64 {
+        self.factor * (self.dp_bottom + self.gradient * (z - self.z_d))
+    }
+
+    /// Whether the pressure acts at centroid height `zc` (not below `off_below`).
+    #[inline]
+    pub fn on(&self, zc: f64) -> bool {
         self.off_below.is_none_or(|h| zc >= h)
+    }
+
+    /// The force on each corner of film triangle `t` with corners `[a, b, c]` (zero where the
+    /// pressure is off).
+    #[inline]
+    pub fn force(&self, t: usize, [a, b, c]: [[f64; 3]; 3]) -> [f64; 3] {
+        let zc = (a[2] + b[2] + c[2]) / 3.0;
+        if !self.active[t] || !self.on(zc) {
+            return [0.0; 3];
+        }
+        let p = self.dp(zc) / 3.0;
+        let av = area_vector(a, b, c);
+        [p * av[0], p * av[1], p * av[2]]
     }
 }
 
@@ -123,24 +213,15 @@ impl ExternalLoad for HydrostaticPressure {
         f: &mut [[f64; 3]],
         body: &mut [BodyLoad],
     ) {
-        let z_d = ctx.bodies[self.datum_body].position[2];
-        let factor = ctx.factor;
-        let tris = &ctx.model.triangles.nodes;
         let mut buf = std::mem::take(&mut self.tri_force);
+        let tp = self.triangle_part(ctx);
+        let tris = &ctx.model.triangles.nodes;
         buf.par_chunks_mut(ELEMENT_CHUNK)
             .enumerate()
             .for_each(|(ci, chunk)| {
                 for (k, out) in chunk.iter_mut().enumerate() {
                     let t = ci * ELEMENT_CHUNK + k;
-                    let [a, b, c] = tris[t].map(|i| x[i as usize]);
-                    let zc = (a[2] + b[2] + c[2]) / 3.0;
-                    if !self.film_active[t] || !self.on(zc) {
-                        *out = [0.0; 3];
-                        continue;
-                    }
-                    let p = self.pressure(factor, zc, z_d) / 3.0;
-                    let av = area_vector(a, b, c);
-                    *out = [p * av[0], p * av[1], p * av[2]];
+                    *out = tp.force(t, tris[t].map(|i| x[i as usize]));
                 }
             });
         // every corner of a triangle gets the same force: corner slot `3·t + a` reads `buf[t]`
@@ -158,39 +239,25 @@ impl ExternalLoad for HydrostaticPressure {
                 }
             });
         self.tri_force = buf;
-        for (bi, fan) in &self.discs {
-            let c = ctx.bodies[*bi].position;
-            let mut force = [0.0; 3];
-            let mut torque = [0.0; 3];
-            for [a, b] in fan {
-                let (pa, pb) = (x[*a as usize], x[*b as usize]);
-                let zc = (c[2] + pa[2] + pb[2]) / 3.0;
-                if !self.on(zc) {
-                    continue;
-                }
-                let p = self.pressure(factor, zc, z_d);
-                let av = area_vector(c, pa, pb);
-                let fr = [p * av[0], p * av[1], p * av[2]];
-                let arm = [
-                    (pa[0] + pb[0] - 2.0 * c[0]) / 3.0,
-                    (pa[1] + pb[1] - 2.0 * c[1]) / 3.0,
-                    (pa[2] + pb[2] - 2.0 * c[2]) / 3.0,
-                ];
-                for k in 0..3 {
-                    force[k] += fr[k];
-                }
-                torque[0] += arm[1] * fr[2] - arm[2] * fr[1];
-                torque[1] += arm[2] * fr[0] - arm[0] * fr[2];
-                torque[2] += arm[0] * fr[1] - arm[1] * fr[0];
-            }
-            for k in 0..3 {
-                body[*bi].force[k] += force[k];
-                body[*bi].torque[k] += torque[k];
-            }
-        }
+        self.add_disc_forces(ctx, x, body);
+    }
+
+    fn triangle_pressure(&self, ctx: &LoadContext<'_>) -> Option<TrianglePressure<'_>> {
+        Some(self.triangle_part(ctx))
+    }
+
+    fn add_forces_except_triangles(
+        &mut self,
+        ctx: &LoadContext<'_>,
+        x: &[[f64; 3]],
+        _f: &mut [[f64; 3]],
+        body: &mut [BodyLoad],
+    ) {
+        self.add_disc_forces(ctx, x, body);
     }
 
     fn potential(&self, ctx: &LoadContext<'_>, x: &[[f64; 3]]) -> Option<f64> {
+        let tp = self.triangle_part(ctx);
         let z_d = ctx.bodies[self.datum_body].position[2];
         let (p0, b) = (ctx.factor * self.dp_bottom, ctx.factor * self.gradient);
         let tris = &ctx.model.triangles.nodes;
@@ -199,7 +266,7 @@ impl ExternalLoad for HydrostaticPressure {
             .map(|t| {
                 let [pa, pb, pc] = tris[t].map(|i| x[i as usize]);
                 let z = [pa[2], pb[2], pc[2]];
-                if !self.film_active[t] || !self.on((z[0] + z[1] + z[2]) / 3.0) {
+                if !self.film_active[t] || !tp.on((z[0] + z[1] + z[2]) / 3.0) {
                     return 0.0;
                 }
                 flux(area_vector(pa, pb, pc)[2], z, p0, b, z_d)
@@ -213,7 +280,7 @@ impl ExternalLoad for HydrostaticPressure {
             for [a, bb] in fan {
                 let (pa, pb) = (x[*a as usize], x[*bb as usize]);
                 let z = [c[2], pa[2], pb[2]];
-                if self.on((z[0] + z[1] + z[2]) / 3.0) {
+                if tp.on((z[0] + z[1] + z[2]) / 3.0) {
                     disc += flux(area_vector(c, pa, pb)[2], z, p0, b, z_d);
                 }
             }

@@ -191,3 +191,67 @@ fn a_symmetric_inflation_at_zero_or_negative_dp_bottom_is_refused() {
         }
     }
 }
+
+#[test]
+fn the_fused_gas_pressure_gives_the_bits_of_the_pressure_loads_own_path() {
+    // `Simulation::evaluate` (as every solver loop) evaluates the film part of the gas pressure
+    // inside the element pass when it is the first load. Reference: the loads' own
+    // `add_forces`, called by `external_forces` with nothing fused. A deformed hull (so the
+    // area vectors are not the reference ones), a gradient, an amplitude, a height below which
+    // the pressure is off and three triangles switched off, then gravity.
+    use cleft_core::Gravity;
+    use cleft_core::solver::assembly::{external_forces, fusable_pressure};
+    let d = test48();
+    let cfg = InflateConfig::for_design(&d, Resolution::new(8, 2).unwrap(), Symmetry::FullHull);
+    let (b, mut sim, _) = prepare(&d, &cfg).unwrap();
+    for (n, p) in sim.state.x.iter_mut().enumerate() {
+        let s = (n as f64 * 0.37).sin();
+        p[0] *= 1.0 + 0.02 * s;
+        p[2] += 0.05 * (n as f64 * 0.11).cos();
+    }
+    let z_mid = 0.5 * (b.mesh.bottom_centre[2] + b.mesh.top_centre[2]);
+    let pressure = HydrostaticPressure::new(&b.mesh, b.bottom, b.top, 10.0, 0.1)
+        .off_below(0.3 * z_mid)
+        .without_triangles(&[0, 5, 17]);
+    sim.add_load(Box::new(pressure), Amplitude::Constant(0.7));
+    sim.add_load(Box::new(Gravity::default()), Amplitude::Constant(1.0));
+    assert!(fusable_pressure(&sim.model, &sim.state, &sim.loads).is_some());
+    // twice: the fused gather must overwrite the last evaluation's forces, not add to them
+    sim.evaluate();
+    sim.evaluate();
+    let (fused_f, fused_body) = (sim.fields.f_ext.clone(), sim.fields.body_load.clone());
+    assert!(fused_f.iter().any(|f| f[0] != 0.0), "the pressure acts");
+    let mut body = fused_body.clone();
+    external_forces(
+        &sim.model,
+        &sim.state,
+        &mut sim.loads,
+        &mut sim.fields,
+        &mut body,
+    );
+    for (n, (a, r)) in fused_f.iter().zip(&sim.fields.f_ext).enumerate() {
+        assert_eq!(
+            a.map(f64::to_bits),
+            r.map(f64::to_bits),
+            "node {n}: {a:?} vs {r:?}"
+        );
+    }
+    for (a, r) in fused_body.iter().zip(&body) {
+        assert_eq!(a.force, r.force);
+        assert_eq!(a.torque, r.torque);
+    }
+    // Gravity first: nothing fused (the pressure is no longer the first load to add), the same
+    // forces to round-off.
+    sim.loads.swap(0, 1);
+    assert!(fusable_pressure(&sim.model, &sim.state, &sim.loads).is_none());
+    sim.evaluate();
+    let scale = fused_f
+        .iter()
+        .map(|f| f[0].abs().max(f[1].abs()).max(f[2].abs()))
+        .fold(0.0, f64::max);
+    for (a, r) in fused_f.iter().zip(&sim.fields.f_ext) {
+        for k in 0..3 {
+            assert!((a[k] - r[k]).abs() <= 1e-12 * scale, "{a:?} vs {r:?}");
+        }
+    }
+}

@@ -104,7 +104,8 @@ pub struct InflateStep {
     /// Wall time, s.
     pub wall_s: f64,
     /// Of it, the element force stage (film and tendon internal forces, summed over every
-    /// evaluation of the step), s: compare with `contact.time_s`.
+    /// evaluation of the step; with the gas pressure's film part, fused into that stage), s:
+    /// compare with `contact.time_s`.
     pub element_force_s: f64,
     /// Self-contact statistics of the step (list builds, candidates, time in the contact
     /// stage), when the simulation has a contact stage.

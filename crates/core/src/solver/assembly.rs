@@ -12,6 +12,7 @@ use rayon::prelude::*;
 
 use crate::element::{BarOut, bar_kernel, film_kernel};
 use crate::external::LoadContext;
+use crate::loads::TrianglePressure;
 use crate::model::Model;
 use crate::rigid::BodyLoad;
 use crate::solver::{Fields, LoadEntry, Workspace};
@@ -45,6 +46,27 @@ pub fn internal_forces(
     ws: &mut Workspace,
     viscous: bool,
 ) -> InternalSums {
+    internal_and_pressure_forces(model, state, fields, ws, viscous, None)
+}
+
+/// [`internal_forces`], and with `pressure` also the film part of a gas-pressure load, fused
+/// into the same passes: the element pass evaluates each triangle's pressure force
+/// ([`TrianglePressure::force`]) from the corner positions it has just read, into
+/// `ws.tri_pressure`, and the gather sums those into `fields.f_ext` (overwritten: the pressure
+/// must be the first load to add to it, see `external_forces`) beside the internal forces into
+/// `fields.f_int`. The pressure load's own path costs a second pass over the triangles and a
+/// second gather (a quarter of a balloon relaxation's iteration, session 15's timers: 0.50 ms
+/// of 2.0 ms at thesis resolution, two threads). Same formula, same order of additions per
+/// node: the same bits as that path. The element force stage's time (`ws.element_time`) then
+/// includes the pressure's share.
+pub fn internal_and_pressure_forces(
+    model: &Model,
+    state: &State,
+    fields: &mut Fields,
+    ws: &mut Workspace,
+    viscous: bool,
+    pressure: Option<&TrianglePressure<'_>>,
+) -> InternalSums {
     let started = Instant::now();
     let tri = &model.triangles;
     let x = &state.x;
@@ -57,8 +79,9 @@ pub fn internal_forces(
         .par_chunks_mut(ELEMENT_CHUNK)
         .zip(fields.tri_force.par_chunks_mut(ELEMENT_CHUNK))
         .zip(ws.tri_partial.par_iter_mut())
+        .zip(ws.tri_pressure.par_chunks_mut(ELEMENT_CHUNK))
         .enumerate()
-        .for_each(|(ci, ((chunk, forces), part))| {
+        .for_each(|(ci, (((chunk, forces), part), pressures))| {
             let base = ci * ELEMENT_CHUNK;
             let mut eu = 0.0;
             let mut ep = 0.0;
@@ -66,6 +89,9 @@ pub fn internal_forces(
                 let e = base + k;
                 let n = tri.nodes[e];
                 let xs = [x[n[0] as usize], x[n[1] as usize], x[n[2] as usize]];
+                if let Some(p) = pressure {
+                    pressures[k] = p.force(e, xs);
+                }
                 let (vs, c) = if viscous {
                     (
                         [v[n[0] as usize], v[n[1] as usize], v[n[2] as usize]],
@@ -120,7 +146,17 @@ pub fn internal_forces(
             }
             *part = [eu, ep];
         });
-    gather(model, &fields.tri_force, &fields.bar, &mut fields.f_int);
+    if pressure.is_some() {
+        gather_with_pressure(
+            model,
+            &fields.tri_force,
+            &fields.bar,
+            &ws.tri_pressure,
+            (&mut fields.f_int, &mut fields.f_ext),
+        );
+    } else {
+        gather(model, &fields.tri_force, &fields.bar, &mut fields.f_int);
+    }
     let mut s = InternalSums::default();
     for p in &ws.tri_partial {
         s.film += p[0];
@@ -162,6 +198,49 @@ fn gather(model: &Model, tri_force: &[[[f64; 3]; 3]], bar: &[BarOut], f: &mut [[
         });
 }
 
+/// [`gather`], and the per-triangle pressure forces (the same on each corner) into `f_ext`
+/// (overwritten), in the same pass over the incidence: each node's sum in incidence order, as
+/// the pressure load's own gather adds them.
+fn gather_with_pressure(
+    model: &Model,
+    tri_force: &[[[f64; 3]; 3]],
+    bar: &[BarOut],
+    tri_pressure: &[[f64; 3]],
+    (f_int, f_ext): (&mut [[f64; 3]], &mut [[f64; 3]]),
+) {
+    let inc = &model.incidence;
+    let corner = tri_force.as_flattened();
+    f_int
+        .par_chunks_mut(NODE_CHUNK)
+        .zip(f_ext.par_chunks_mut(NODE_CHUNK))
+        .enumerate()
+        .for_each(|(ci, (chunk, ext))| {
+            let base = ci * NODE_CHUNK;
+            for (k, (fi, fe)) in chunk.iter_mut().zip(ext.iter_mut()).enumerate() {
+                let mut s = [0.0; 3];
+                let mut p = [0.0; 3];
+                for &c in inc.corners_of(base + k) {
+                    let src = &corner[c as usize];
+                    s[0] += src[0];
+                    s[1] += src[1];
+                    s[2] += src[2];
+                    let t = &tri_pressure[(c / 3) as usize];
+                    p[0] += t[0];
+                    p[1] += t[1];
+                    p[2] += t[2];
+                }
+                for &b in inc.ends_of(base + k) {
+                    let src = &bar[(b >> 1) as usize].f[(b & 1) as usize];
+                    s[0] += src[0];
+                    s[1] += src[1];
+                    s[2] += src[2];
+                }
+                *fi = s;
+                *fe = p;
+            }
+        });
+}
+
 /// For load implementers: add per-triangle corner forces `per_tri[e][a]` into the nodal array
 /// `f` in the model's fixed incidence order (parallel over nodes, deterministic).
 pub fn gather_triangle_forces(model: &Model, per_tri: &[[[f64; 3]; 3]], f: &mut [[f64; 3]]) {
@@ -191,11 +270,78 @@ pub fn external_forces(
     fields: &mut Fields,
     body: &mut [BodyLoad],
 ) -> f64 {
-    fields.f_ext.par_iter_mut().for_each(|f| *f = [0.0; 3]);
+    external_forces_after(model, state, loads, fields, body, None)
+}
+
+/// The load that [`internal_and_pressure_forces`] can fuse: the first load that adds to
+/// `f_ext` (active, applied: applied loads are added first) if it has a triangle part, with
+/// that part at the current state. `None` otherwise (then every load takes its own path).
+pub fn fusable_pressure<'a>(
+    model: &'a Model,
+    state: &'a State,
+    loads: &'a [LoadEntry],
+) -> Option<(usize, TrianglePressure<'a>)> {
+    let (i, entry) = loads
+        .iter()
+        .enumerate()
+        .find(|(_, e)| e.active && e.load.is_applied_load())?;
+    let ctx = LoadContext {
+        model,
+        time: state.time,
+        factor: entry.amplitude.value(state.time),
+        bodies: &state.bodies,
+    };
+    Some((i, entry.load.triangle_pressure(&ctx)?))
+}
+
+/// Every force of one evaluation: the internal forces into `fields.f_int`, the external loads
+/// into `fields.f_ext` and `body`, with the gas pressure's film part fused into the element pass
+/// when [`fusable_pressure`] finds one. Returns the internal sums and the squared norm of the
+/// applied loads (as [`external_forces`]). The relaxation, the explicit loop and
+/// `Simulation::evaluate` all call this.
+pub fn forces(
+    model: &Model,
+    state: &State,
+    loads: &mut [LoadEntry],
+    fields: &mut Fields,
+    ws: &mut Workspace,
+    viscous: bool,
+    body: &mut [BodyLoad],
+) -> (InternalSums, f64) {
+    let (sums, fused) = {
+        let pressure = fusable_pressure(model, state, loads);
+        let sums = internal_and_pressure_forces(
+            model,
+            state,
+            fields,
+            ws,
+            viscous,
+            pressure.as_ref().map(|(_, p)| p),
+        );
+        (sums, pressure.map(|(i, _)| i))
+    };
+    let applied2 = external_forces_after(model, state, loads, fields, body, fused);
+    (sums, applied2)
+}
+
+/// [`external_forces`] after [`internal_and_pressure_forces`] has gathered the triangle part of
+/// load `fused` (the index [`fusable_pressure`] gave) into `f_ext`: `f_ext` is not cleared and
+/// that load adds only the rest ([`crate::ExternalLoad::add_forces_except_triangles`]).
+pub fn external_forces_after(
+    model: &Model,
+    state: &State,
+    loads: &mut [LoadEntry],
+    fields: &mut Fields,
+    body: &mut [BodyLoad],
+    fused: Option<usize>,
+) -> f64 {
+    if fused.is_none() {
+        fields.f_ext.par_iter_mut().for_each(|f| *f = [0.0; 3]);
+    }
     body.iter_mut().for_each(|b| *b = BodyLoad::default());
     let mut applied2 = 0.0;
     for pass in 0..2 {
-        for entry in loads.iter_mut() {
+        for (i, entry) in loads.iter_mut().enumerate() {
             if !entry.active || entry.load.is_applied_load() != (pass == 0) {
                 continue;
             }
@@ -205,9 +351,15 @@ pub fn external_forces(
                 factor: entry.amplitude.value(state.time),
                 bodies: &state.bodies,
             };
-            entry
-                .load
-                .add_forces(&ctx, &state.x, &mut fields.f_ext, body);
+            if fused == Some(i) {
+                entry
+                    .load
+                    .add_forces_except_triangles(&ctx, &state.x, &mut fields.f_ext, body);
+            } else {
+                entry
+                    .load
+                    .add_forces(&ctx, &state.x, &mut fields.f_ext, body);
+            }
         }
         if pass == 0 {
             applied2 = norm2(&fields.f_ext)

@@ -19,7 +19,7 @@ use crate::error::{CoreError, Result};
 use crate::observer::{Frame, Observer, StepInfo};
 use crate::procedure::step::{ExplicitSettings, Step};
 use crate::rigid::{advance_body, body_mass, gather_tied_forces, place_tied_nodes};
-use crate::solver::assembly::{NODE_CHUNK, external_forces, internal_forces};
+use crate::solver::assembly::{NODE_CHUNK, forces, internal_forces};
 use crate::solver::stable::stable_time_step;
 use crate::solver::{Simulation, StepReport};
 
@@ -127,9 +127,8 @@ pub(crate) fn run(
         } else {
             dt
         };
-        let sums = internal_forces(model, state, fields, ws, b1 > 0.0);
         let mut body_ext = std::mem::take(&mut fields.body_load);
-        external_forces(model, state, loads, fields, &mut body_ext);
+        let (sums, _) = forces(model, state, loads, fields, ws, b1 > 0.0, &mut body_ext);
         if let Some(c) = contact.as_mut() {
             c.add_forces(&state.x, &mut fields.f_ext);
         }

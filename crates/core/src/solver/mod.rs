@@ -151,7 +151,9 @@ pub struct StepReport {
     pub wall_s: f64,
     /// Of it, the element force stage (film and tendon internal forces, every evaluation of
     /// the step), s: the cost the contact stage ([`contact_stage::ContactReport::time_s`]) is
-    /// measured against (issue 5).
+    /// measured against (issue 5). Where the gas pressure is fused into the element pass
+    /// ([`assembly::forces`]: every procedure's balloon), it includes the pressure's film
+    /// part, which that pass and its gather now evaluate.
     pub element_force_s: f64,
     /// Self-contact statistics (`None` without a contact stage), see
     /// [`contact_stage::ContactReport`].
@@ -162,6 +164,9 @@ pub struct StepReport {
 #[derive(Clone, Debug, Default)]
 pub struct Workspace {
     pub(crate) tri_partial: Vec<[f64; 2]>,
+    /// Per film triangle: the corner force of a fused gas-pressure load
+    /// ([`assembly::internal_and_pressure_forces`]).
+    pub(crate) tri_pressure: Vec<[f64; 3]>,
     pub(crate) bar_partial: Vec<[f64; 2]>,
     pub(crate) node_partial: Vec<[f64; 4]>,
     /// Per-triangle bulk-viscosity coefficient `b1·ρ·c_d·L_e` (Pa·s) of the current step.
@@ -190,6 +195,7 @@ impl Workspace {
         let ch = assembly::ELEMENT_CHUNK;
         Workspace {
             tri_partial: vec![[0.0; 2]; model.n_triangles().div_ceil(ch)],
+            tri_pressure: vec![[0.0; 3]; model.n_triangles()],
             bar_partial: vec![[0.0; 2]; model.n_bars().div_ceil(ch)],
             node_partial: vec![[0.0; 4]; n.div_ceil(assembly::NODE_CHUNK)],
             viscosity: vec![0.0; model.n_triangles()],
@@ -293,19 +299,14 @@ impl Simulation {
     /// Evaluate forces, stresses and energies at the current state without moving (no
     /// viscosity); fills [`Simulation::fields`].
     pub fn evaluate(&mut self) -> Energies {
-        let sums = assembly::internal_forces(
-            &self.model,
-            &self.state,
-            &mut self.fields,
-            &mut self.ws,
-            false,
-        );
         let mut body = std::mem::take(&mut self.fields.body_load);
-        assembly::external_forces(
+        let (sums, _) = assembly::forces(
             &self.model,
             &self.state,
             &mut self.loads,
             &mut self.fields,
+            &mut self.ws,
+            false,
             &mut body,
         );
         self.fields.body_load = body;

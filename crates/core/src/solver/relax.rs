@@ -21,7 +21,7 @@ use crate::error::{CoreError, Result};
 use crate::observer::{Frame, Observer, StepInfo};
 use crate::procedure::step::{RelaxSettings, Relaxation, Step};
 use crate::rigid::{AxisMotion, BodyState, body_mass, gather_tied_forces, place_tied_nodes};
-use crate::solver::assembly::{NODE_CHUNK, external_forces, internal_forces};
+use crate::solver::assembly::{NODE_CHUNK, forces, internal_forces};
 use crate::solver::lbfgs::Lbfgs;
 use crate::solver::{Simulation, StepReport};
 
@@ -169,9 +169,8 @@ fn residual(sim: &mut Simulation, body_r: &mut [([f64; 3], [f64; 3])]) -> IterSu
         contact,
         ..
     } = sim;
-    let sums = internal_forces(model, state, fields, ws, false);
     let mut body_ext = std::mem::take(&mut fields.body_load);
-    let applied2 = external_forces(model, state, loads, fields, &mut body_ext);
+    let (sums, applied2) = forces(model, state, loads, fields, ws, false, &mut body_ext);
     if let Some(c) = contact.as_mut() {
         c.add_forces(&state.x, &mut fields.f_ext);
     }
