@@ -170,37 +170,45 @@ pub fn internal_and_pressure_forces(
     s
 }
 
+/// `s += v`, component by component.
+#[inline(always)]
+fn add_to(s: &mut [f64; 3], v: &[f64; 3]) {
+    s[0] += v[0];
+    s[1] += v[1];
+    s[2] += v[2];
+}
+
+/// One node's internal force: its triangle corners, then its bar ends, in incidence order.
+#[inline(always)]
+fn node_internal(model: &Model, corner: &[[f64; 3]], bar: &[BarOut], node: usize) -> [f64; 3] {
+    let inc = &model.incidence;
+    let mut s = [0.0; 3];
+    for &c in inc.corners_of(node) {
+        add_to(&mut s, &corner[c as usize]);
+    }
+    for &b in inc.ends_of(node) {
+        add_to(&mut s, &bar[(b >> 1) as usize].f[(b & 1) as usize]);
+    }
+    s
+}
+
 /// Node sums in the fixed incidence order (triangle corners by triangle index, then bar ends),
 /// reading the contiguous corner-force buffer through the flat corner slots.
 fn gather(model: &Model, tri_force: &[[[f64; 3]; 3]], bar: &[BarOut], f: &mut [[f64; 3]]) {
-    let inc = &model.incidence;
     let corner = tri_force.as_flattened();
     f.par_chunks_mut(NODE_CHUNK)
         .enumerate()
         .for_each(|(ci, chunk)| {
             let base = ci * NODE_CHUNK;
             for (k, fi) in chunk.iter_mut().enumerate() {
-                let mut s = [0.0; 3];
-                for &c in inc.corners_of(base + k) {
-                    let src = &corner[c as usize];
-                    s[0] += src[0];
-                    s[1] += src[1];
-                    s[2] += src[2];
-                }
-                for &b in inc.ends_of(base + k) {
-                    let src = &bar[(b >> 1) as usize].f[(b & 1) as usize];
-                    s[0] += src[0];
-                    s[1] += src[1];
-                    s[2] += src[2];
-                }
-                *fi = s;
+                *fi = node_internal(model, corner, bar, base + k);
             }
         });
 }
 
 /// [`gather`], and the per-triangle pressure forces (the same on each corner) into `f_ext`
-/// (overwritten), in the same pass over the incidence: each node's sum in incidence order, as
-/// the pressure load's own gather adds them.
+/// (overwritten), in the same pass over the nodes: each node's sum in incidence order, as the
+/// pressure load's own gather adds them.
 fn gather_with_pressure(
     model: &Model,
     tri_force: &[[[f64; 3]; 3]],
@@ -217,25 +225,11 @@ fn gather_with_pressure(
         .for_each(|(ci, (chunk, ext))| {
             let base = ci * NODE_CHUNK;
             for (k, (fi, fe)) in chunk.iter_mut().zip(ext.iter_mut()).enumerate() {
-                let mut s = [0.0; 3];
+                *fi = node_internal(model, corner, bar, base + k);
                 let mut p = [0.0; 3];
                 for &c in inc.corners_of(base + k) {
-                    let src = &corner[c as usize];
-                    s[0] += src[0];
-                    s[1] += src[1];
-                    s[2] += src[2];
-                    let t = &tri_pressure[(c / 3) as usize];
-                    p[0] += t[0];
-                    p[1] += t[1];
-                    p[2] += t[2];
+                    add_to(&mut p, &tri_pressure[(c / 3) as usize]);
                 }
-                for &b in inc.ends_of(base + k) {
-                    let src = &bar[(b >> 1) as usize].f[(b & 1) as usize];
-                    s[0] += src[0];
-                    s[1] += src[1];
-                    s[2] += src[2];
-                }
-                *fi = s;
                 *fe = p;
             }
         });
