@@ -53,7 +53,7 @@ pub fn internal_forces(
 /// into the same passes: the element pass evaluates each triangle's pressure force
 /// ([`TrianglePressure::force`]) from the corner positions it has just read, into
 /// `ws.tri_pressure`, and the gather sums those into `fields.f_ext` (overwritten: the pressure
-/// must be the first load to add to it, see `external_forces`) beside the internal forces into
+/// must be the first load to add to it, which [`fusable_pressure`] checks) beside the internal forces into
 /// `fields.f_int`. The pressure load's own path costs a second pass over the triangles and a
 /// second gather (a quarter of a balloon relaxation's iteration, session 15's timers: 0.50 ms
 /// of 2.0 ms at thesis resolution, two threads). Same formula, same order of additions per
