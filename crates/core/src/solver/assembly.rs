@@ -59,7 +59,7 @@ pub fn internal_forces(
 /// of 2.0 ms at thesis resolution, two threads). Same formula, same order of additions per
 /// node: the same bits as that path. The element force stage's time (`ws.element_time`) then
 /// includes the pressure's share.
-pub fn internal_and_pressure_forces(
+fn internal_and_pressure_forces(
     model: &Model,
     state: &State,
     fields: &mut Fields,
@@ -267,7 +267,7 @@ pub fn external_forces(
     external_forces_after(model, state, loads, fields, body, None)
 }
 
-/// The load that [`internal_and_pressure_forces`] can fuse: the first load that adds to
+/// The load that [`forces`] can fuse into the element pass: the first load that adds to
 /// `f_ext` (active, applied: applied loads are added first) if it has a triangle part, with
 /// that part at the current state. `None` otherwise (then every load takes its own path).
 pub fn fusable_pressure<'a>(
@@ -321,7 +321,7 @@ pub fn forces(
 /// [`external_forces`] after [`internal_and_pressure_forces`] has gathered the triangle part of
 /// load `fused` (the index [`fusable_pressure`] gave) into `f_ext`: `f_ext` is not cleared and
 /// that load adds only the rest ([`crate::ExternalLoad::add_forces_except_triangles`]).
-pub fn external_forces_after(
+fn external_forces_after(
     model: &Model,
     state: &State,
     loads: &mut [LoadEntry],

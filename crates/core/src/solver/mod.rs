@@ -165,7 +165,7 @@ pub struct StepReport {
 pub struct Workspace {
     pub(crate) tri_partial: Vec<[f64; 2]>,
     /// Per film triangle: the corner force of a fused gas-pressure load
-    /// ([`assembly::internal_and_pressure_forces`]).
+    /// ([`assembly::forces`]).
     pub(crate) tri_pressure: Vec<[f64; 3]>,
     pub(crate) bar_partial: Vec<[f64; 2]>,
     pub(crate) node_partial: Vec<[f64; 4]>,
