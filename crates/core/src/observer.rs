@@ -49,6 +49,9 @@ pub struct Frame<'a> {
     pub energies: &'a Energies,
     /// Relative out-of-balance force (quasi-static only).
     pub residual: Option<f64>,
+    /// Self-contact force on each node at the last force evaluation, N (already part of
+    /// `fields.f_ext`); `None` when self-contact is not enabled or is off in this step.
+    pub contact_force: Option<&'a [[f64; 3]]>,
 }
 
 impl std::fmt::Debug for Frame<'_> {

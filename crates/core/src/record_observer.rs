@@ -62,6 +62,10 @@ pub struct RecordObserver {
     /// except on nodes tied to a rigid fitting (they carry their share of the fitting's
     /// balance); where a relaxation stalls, this shows where (VTU point field `out_of_balance`).
     out_of_balance: Vec<[f64; 3]>,
+    /// Self-contact force per node, N (VTU point field `contact_force`; zero where no pair
+    /// acts and throughout a step with contact off): where the film presses on itself, and
+    /// how hard. It is part of `f_ext`, so of `out_of_balance` too.
+    contact_force: Vec<[f64; 3]>,
     error: Option<String>,
     step_name: String,
     stop: Option<Box<dyn FnMut() -> bool>>,
@@ -123,6 +127,7 @@ impl RecordObserver {
             energy_density: vec![0.0; model.n_triangles()],
             area0: model.triangles.area0.clone(),
             out_of_balance: vec![[0.0; 3]; model.n_nodes()],
+            contact_force: vec![[0.0; 3]; model.n_nodes()],
             error: None,
             step_name: String::new(),
             stop: None,
@@ -256,7 +261,14 @@ impl Observer for RecordObserver {
             for (i, o) in self.out_of_balance.iter_mut().enumerate() {
                 *o = [0, 1, 2].map(|d| fl.f_ext[i][d] - fl.f_int[i][d] + fl.reaction[i][d]);
             }
-            let points = [Field::triple("out_of_balance", &self.out_of_balance)];
+            match f.contact_force {
+                Some(c) => self.contact_force.copy_from_slice(c),
+                None => self.contact_force.fill([0.0; 3]),
+            }
+            let points = [
+                Field::triple("out_of_balance", &self.out_of_balance),
+                Field::triple("contact_force", &self.contact_force),
+            ];
             if let Err(e) = v.write_frame(
                 f.time,
                 step,

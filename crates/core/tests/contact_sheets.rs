@@ -2,7 +2,9 @@
 //! sheet, a membrane strip folded flat onto itself by a moving edge, and a sheet sliding
 //! across another. Each run with contact ends with no intersecting pair of film triangles
 //! (the exact check `contact::count_intersections`), and the same run with contact off ends
-//! with intersections, so the check can fail.
+//! with intersections, so the check can fail. And the contact forces the frames carry
+//! (`Frame::contact_force`, the VTU field `contact_force`): on a free sheet at rest they are
+//! the pressure's resultant.
 
 use cleft_core::contact::{ContactOptions, count_intersections};
 use cleft_core::materials::FilmLaw;
@@ -447,4 +449,115 @@ fn node_gaps_hold_a_pressed_sheet_that_a_gap_set_by_one_small_triangle_lets_thro
     );
     assert!(low_per > 0.0 && low_per < g_pair, "lowest z {low_per}");
     assert!(c.max_penetration < g_pair, "{c:?}");
+}
+
+/// The last frame's contact forces (copied), and how many frames came.
+#[derive(Default)]
+struct LastContactForces {
+    forces: Option<Vec<[f64; 3]>>,
+    frames: usize,
+}
+
+impl cleft_core::Observer for LastContactForces {
+    fn on_frame(&mut self, frame: &cleft_core::Frame<'_>) {
+        self.forces = frame.contact_force.map(<[_]>::to_vec);
+        self.frames += 1;
+    }
+}
+
+#[test]
+fn a_free_sheets_pressure_reaches_the_fixed_sheet_as_the_frames_contact_forces() {
+    // A free 1 × 1 m sheet (no node held) 1.5 gaps above the fixed lower sheet, 60 Pa on it:
+    // at rest, Newton's third law makes the contact forces sum to zero over all nodes, and the
+    // contact alone holds the sheet up, so on its nodes they sum to the pressure's resultant,
+    // p·A with A the sheet's area at rest (an independent number: the load's own formula is
+    // not used). The frames carry these forces to the observers and to the VTU files.
+    // The fixed sheet's nodes are no contact vertices (one-sided contact): with them, this
+    // stress-free sheet does not settle (docs/VALIDATION.md, stall item 15).
+    let mut b = ModelBuilder::new();
+    let (lower, _) = sheet(&mut b, 13, 13, 0.1, 1.0, |u, v| [u - 0.15, v - 0.15, 0.0]);
+    let (upper, upper_tris) = sheet(&mut b, 8, 8, 0.125, 1.0, |u, v| [u, v, 1.5 * GAP]);
+    let mut sim = Simulation::new(b.build().unwrap());
+    sim.constraints.fix_all(&lower, &sim.state);
+    add_pressure(&mut sim, &upper_tris);
+    sim.enable_contact(GAP, ContactOptions::default()).unwrap();
+    let mut excluded = vec![false; sim.model.n_nodes()];
+    for &i in &lower {
+        excluded[i as usize] = true;
+    }
+    let stage = sim.contact.as_mut().unwrap();
+    stage.contact_mut().set_node_excluded(&excluded).unwrap();
+    let tmp = tempfile::TempDir::with_prefix("cleft-contact-force-").unwrap();
+    let mut rec = cleft_core::record_observer::RecordObserver::create(
+        tmp.path(),
+        "press",
+        &sim.model,
+        cleft_core::record_observer::RecordOptions {
+            mcap: false,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let mut last = LastContactForces::default();
+    let step = Step::quasi_static("press", 1.0, relax_settings());
+    let report = sim
+        .run_step(&step, &mut cleft_core::Observers(vec![&mut last, &mut rec]))
+        .unwrap();
+    assert!(report.converged, "{report:?}");
+    assert_eq!(intersections(&sim), 0);
+    let fc = last.forces.expect("contact is on in this step");
+    assert!(last.frames > 0);
+
+    let norm_sum: f64 = fc
+        .iter()
+        .map(|f| (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt())
+        .sum();
+    let total = (0..3)
+        .map(|k| fc.iter().map(|f| f[k]).sum::<f64>())
+        .collect::<Vec<_>>();
+    assert!(
+        total.iter().all(|t| t.abs() <= 1e-9 * norm_sum),
+        "contact forces sum to {total:?} (Σ|f| = {norm_sum})"
+    );
+
+    // The pressure's resultant is p times the sheet's vector area ½ Σ (b − a) × (c − a) (it
+    // rests a few mm out of plane, so this is not quite the plane area).
+    let x = &sim.state.x;
+    let mut area = [0.0; 3];
+    for t in &upper_tris {
+        let [a, b, c] = t.map(|i| x[i as usize]);
+        let (u, v) = (
+            [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+            [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
+        );
+        area[0] += 0.5 * (u[1] * v[2] - u[2] * v[1]);
+        area[1] += 0.5 * (u[2] * v[0] - u[0] * v[2]);
+        area[2] += 0.5 * (u[0] * v[1] - u[1] * v[0]);
+    }
+    let lift: [f64; 3] =
+        std::array::from_fn(|k| upper.iter().map(|&i| fc[i as usize][k]).sum::<f64>());
+    for k in 0..3 {
+        assert!(
+            (lift[k] - 60.0 * area[k]).abs() <= 1e-5 * 60.0 * area[2],
+            "contact force on the sheet {lift:?} N vs p·A = {:?} N",
+            area.map(|a| 60.0 * a)
+        );
+    }
+    let low = lowest(&sim, &upper_tris);
+    assert!(low > 0.0 && low < GAP, "lowest z {low}");
+
+    // The VTU frames carry the field.
+    rec.finish(true, "").unwrap();
+    let vtu = std::fs::read_dir(tmp.path())
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "vtu"))
+        .max()
+        .expect("a VTU frame");
+    let text = std::fs::read_to_string(&vtu).unwrap();
+    assert!(
+        text.contains("Name=\"contact_force\""),
+        "{} has no contact_force field",
+        vtu.display()
+    );
 }

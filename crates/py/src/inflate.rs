@@ -172,6 +172,7 @@ fn run_detached(
                 fields: &hull_sim.fields,
                 energies: &e,
                 residual: None,
+                contact_force: None,
             });
             files.extend(h.finish(true, "")?);
         }

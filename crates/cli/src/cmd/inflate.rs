@@ -127,6 +127,7 @@ pub fn run(a: InflateArgs) -> anyhow::Result<()> {
                 fields: &hull_sim.fields,
                 energies: &e,
                 residual: None,
+                contact_force: None,
             });
             hrec.finish(true, "")?;
         }

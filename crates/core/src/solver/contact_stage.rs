@@ -231,6 +231,11 @@ impl ContactStage {
         self.last = s;
     }
 
+    /// Contact force on each node at the last evaluation (`None` when off in this step).
+    pub(crate) fn last_forces(&self) -> Option<&[[f64; 3]]> {
+        self.on.then(|| self.forces())
+    }
+
     /// Penalty energy of the last evaluation (0 when off).
     pub(crate) fn energy(&self) -> f64 {
         if self.on { self.last.energy } else { 0.0 }

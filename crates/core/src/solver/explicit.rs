@@ -332,6 +332,7 @@ pub(crate) fn run(
                 fields,
                 energies: &en,
                 residual: None,
+                contact_force: contact.as_ref().and_then(|c| c.last_forces()),
             });
             state.time = tn1;
         }
@@ -376,6 +377,7 @@ pub(crate) fn run(
         fields: &sim.fields,
         energies: &en,
         residual: None,
+        contact_force: sim.contact.as_ref().and_then(|c| c.last_forces()),
     });
     obs.on_step_end(&report);
     if interrupted {

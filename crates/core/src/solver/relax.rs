@@ -600,6 +600,7 @@ fn frame(
         fields: &sim.fields,
         energies: &en,
         residual: Some(rel),
+        contact_force: sim.contact.as_ref().and_then(|c| c.last_forces()),
     });
 }
 
