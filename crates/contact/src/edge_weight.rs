@@ -63,6 +63,21 @@
 //! energy and kept the relaxation from converging (`tests/frozen_bends.rs`). Frozen, a
 //! weight changes only at a pass, by what the geometry then gives: a step of
 //! `Δb·k(g−d)` in the pair's force, once per 0.1 gap of motion, none at rest.
+//!
+//! *Monotone bend weights.* Within a step a bend pass never lowers an edge's weight: it keeps
+//! `max(b_geometry, b_before)`, and the start of a step
+//! (`SelfContact::restart_bend_weights`, called by the solver for every step) takes the
+//! weights afresh from the geometry. An edge whose weight is positive stays in the edge–edge
+//! broad phase at every list build of the step, so its pairs do not vanish when its rise falls
+//! again. The reason (2026-12-18, VALIDATION stall item 19): in the gathered film of a cleft
+//! the edges' rises go up and down by a few per cent of the gap as the pleats settle, and
+//! with weights that followed them down as well as up, pass after pass (a pass every ~6
+//! iterations on nasa-b1's seed) switched force steps `Δb·k(g−d)` on and off: the seed
+//! stalled at a residual of 2.7e-3 with a shallow cleft. A monotone weight changes a bounded
+//! number of times (it can only rise, to at most 1), so the steps die out as the film comes to
+//! rest. The cost is that an edge bent once in a step and flat again keeps its edge–edge
+//! pairs: where it lies on another sheet, those add to the vertex–triangle pairs' force
+//! (conservatively: a larger penalty, not a jump) until the next step.
 
 use parry3d_f64::math::Vector;
 

@@ -6,7 +6,8 @@
 //!    phase is skipped — the common case of a relaxation. With edge–edge pairs on, the edges'
 //!    bend weights are refreshed (a bend pass: triangle normals, then one dot product per
 //!    edge) when some node has moved [`BEND_REFRESH`] × its gap since the last pass, and
-//!    frozen in between ([`crate::edge_weight`], "frozen bend weights"); an edge that has
+//!    frozen in between ([`crate::edge_weight`], "frozen bend weights"), and a pass never
+//!    lowers a weight within a step ("monotone bend weights"); an edge that has
 //!    become bent since the list was built joins the edge–edge list (queried and inserted
 //!    into the edge tree at the positions of the last build, no new broad phase). The
 //!    margin adapts
@@ -447,6 +448,10 @@ pub struct SelfContact {
     /// ([`crate::edge_weight`], "frozen bend weights").
     x_bend: Vec<P>,
     bend_valid: bool,
+    /// A bend pass has run since the step began ([`SelfContact::restart_bend_weights`]): the
+    /// next passes keep every edge's bend weight at least what it is (weights never fall
+    /// within a step; [`crate::edge_weight`], "monotone bend weights").
+    bend_monotone: bool,
 
     list_builds: u64,
     bvh_rebuilds: u64,
@@ -594,6 +599,7 @@ impl SelfContact {
             bends_full: false,
             x_bend: vec![[0.0; 3]; n_nodes],
             bend_valid: false,
+            bend_monotone: false,
             list_builds: 0,
             bvh_rebuilds: 0,
             margin: options.margin_factor * gap,
@@ -683,6 +689,7 @@ impl SelfContact {
         self.list_valid = false;
         self.inner_valid = false;
         self.bend_valid = false;
+        self.bend_monotone = false;
         Ok(())
     }
 
@@ -829,6 +836,14 @@ impl SelfContact {
     fn refresh_ie_weights(&mut self) {
         (self.ie_edge_w, self.ie_node_w) =
             ie_weights(self.n_nodes, &self.edges, &self.edge_tris, &self.tri_active);
+    }
+
+    /// Start of a step (a new load or constraint set): the next bend pass takes the weights
+    /// the geometry gives, and the passes after it never lower an edge's weight until the
+    /// next restart ([`crate::edge_weight`], "monotone bend weights").
+    pub fn restart_bend_weights(&mut self) {
+        self.bend_valid = false;
+        self.bend_monotone = false;
     }
 
     /// Forces the broad phase at the next step (e.g. after positions were reset).
@@ -1209,6 +1224,7 @@ impl SelfContact {
         let edges = &self.edges;
         let edge_gap = &self.edge_gap;
         let check = self.list_valid && self.edge_eligible.len() == ne;
+        let monotone = self.bend_monotone;
         let (elig, on) = (&self.edge_eligible, &self.masks.edge_on);
         // One pass per edge: squared rise, weight, and whether an edge not eligible at the
         // last list build is bent now.
@@ -1216,13 +1232,17 @@ impl SelfContact {
             let mut stale = false;
             for (k, (r2, w)) in r2s.iter_mut().zip(ws.iter_mut()).enumerate() {
                 let e = ci * CHUNK + k;
+                let before = *w;
                 (*r2, *w) =
                     edge_rise_weight(e, edges, edge_tris, edge_flip, &normal_of, &x, edge_gap[e]);
+                if monotone {
+                    *w = w.max(before);
+                }
                 stale |= check && *w > 0.0 && on[e] && !elig[e];
             }
             stale
         };
-        if self.n_nodes < SEQUENTIAL_BELOW {
+        let stale = if self.n_nodes < SEQUENTIAL_BELOW {
             self.edge_rise2
                 .chunks_mut(CHUNK)
                 .zip(self.edge_bend.chunks_mut(CHUNK))
@@ -1236,7 +1256,9 @@ impl SelfContact {
                 .enumerate()
                 .map(body)
                 .reduce(|| false, |a, b| a | b)
-        }
+        };
+        self.bend_monotone = true;
+        stale
     }
 
     /// Broad phase: refreshes the BVHs and rebuilds the candidate lists. Returns whether a
@@ -1382,8 +1404,14 @@ impl SelfContact {
             let r_min2 = |e: usize| (RISE_ELIGIBLE * edge_gap[e]).powi(2);
             self.edge_sticky.resize(edges.len(), false);
             let sticky = &self.edge_sticky;
-            self.edge_eligible
-                .extend((0..edges.len()).map(|e| on[e] && (rho2[e] > r_min2(e) || sticky[e])));
+            // An edge whose (monotone) bend weight is positive stays eligible even where its
+            // rise has fallen since: its pairs must not vanish at a list build.
+            let bend = &self.edge_bend;
+            let weighted = |e: usize| bend.get(e).is_some_and(|&b| b > 0.0);
+            self.edge_eligible.extend(
+                (0..edges.len())
+                    .map(|e| on[e] && (rho2[e] > r_min2(e) || sticky[e] || weighted(e))),
+            );
             self.eligible_edges
                 .extend((0..edges.len() as u32).filter(|&e| self.edge_eligible[e as usize]));
         } else {

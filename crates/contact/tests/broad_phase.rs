@@ -69,7 +69,9 @@ fn brute(pos: &[P], tris: &[[u32; 3]], r: f64) -> cleft_contact::CandidatePairs 
 /// edges, within the gap, non-zero weight (end/parallel fade times both bend weights).
 /// `bend_pos`: the positions of the last bend pass (the bend weights are frozen between
 /// passes, `ContactStats::bends_refreshed`).
-fn brute_active(pos: &[P], bend_pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
+/// Force-carrying pairs at `pos`; the bend weights are monotone within the step: each edge's
+/// is the largest its geometry gave at the bend passes so far (`bend_passes`, oldest first).
+fn brute_active(pos: &[P], bend_passes: &[Vec<P>], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
     #[derive(PartialEq)]
     enum F {
         Face,
@@ -123,14 +125,20 @@ fn brute_active(pos: &[P], bend_pos: &[P], tris: &[[u32; 3]], gap: f64) -> (usiz
             }
         }
     }
-    // Bend weight of an edge from its faces (brute search), 1 on a free edge.
+    // Bend weight of an edge from its faces (brute search), 1 on a free edge, the largest over
+    // the passes.
     let bend = |e: [u32; 2]| {
-        let r = rise_of(bend_pos, tris, e);
-        if r.is_infinite() {
-            1.0
-        } else {
-            bend_weight_of(r, gap)
-        }
+        bend_passes
+            .iter()
+            .map(|bp| {
+                let r = rise_of(bp, tris, e);
+                if r.is_infinite() {
+                    1.0
+                } else {
+                    bend_weight_of(r, gap)
+                }
+            })
+            .fold(0.0, f64::max)
     };
     let (_, ee_near) = brute(pos, tris, gap);
     let ee = ee_near
@@ -213,10 +221,12 @@ proptest! {
         let mut f = vec![[0.0; 3]; pos.len()];
         let mut rng = Rng(seed ^ 0xABCD);
         let mut bend_pos = pos.clone();
+        let mut bend_passes: Vec<Vec<P>> = Vec::new();
         for step in 0..moves {
             let s = c.compute(&pos, &mut f).unwrap();
             if s.bends_refreshed {
                 bend_pos.clone_from(&pos);
+                bend_passes.push(pos.clone());
             }
             prop_assert!(step > 0 || s.bends_refreshed, "a first bend pass");
             if s.list_rebuilt {
@@ -244,7 +254,7 @@ proptest! {
                 }
             }
             // At every step the force-carrying pairs are exactly the owned pairs within the gap.
-            let (gvt, gee) = brute_active(&pos, &bend_pos, &tris, gap);
+            let (gvt, gee) = brute_active(&pos, &bend_passes, &tris, gap);
             prop_assert_eq!(s.vertex_triangle_pairs, gvt, "step {}", step);
             prop_assert_eq!(s.edge_edge_pairs, gee, "step {}", step);
             // Random motion: sometimes within the margin (list kept), sometimes beyond.

@@ -155,6 +155,7 @@ impl ContactStage {
         self.broad = Duration::ZERO;
         self.last = ContactStats::default();
         self.forces.iter_mut().for_each(|f| *f = [0.0; 3]);
+        self.contact.restart_bend_weights();
         self.set_masses(masses, dt)
     }
 
