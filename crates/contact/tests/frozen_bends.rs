@@ -12,40 +12,10 @@
 mod common;
 use cleft_contact::edge_weight::{bend, bend_weight_of, normal, rise};
 use cleft_contact::{BEND_REFRESH, ContactOptions, SelfContact, Stiffness};
-use common::P;
+use common::{P, crease};
 use parry3d_f64::math::Vector;
 
 const GAP: f64 = 0.04;
-
-/// Edge E (nodes 0, 1): a free edge along x (one vertical face, corner 2 below it). Edge F
-/// (nodes 3, 4): 1 m long, crossing E at 10° in the plane z = 0.036 (within the gap), between
-/// two faces 2.5 cm wide (corners 5 and 6), folded by `beta_deg` about F.
-fn crease(beta_deg: f64) -> (Vec<P>, Vec<[u32; 3]>) {
-    let (s10, c10) = 10f64.to_radians().sin_cos();
-    let mid = [0.51, 0.0, 0.036];
-    let dir = [c10, s10, 0.0];
-    let perp = [-s10, c10, 0.0];
-    let h = 0.025;
-    let (sb, cb) = beta_deg.to_radians().sin_cos();
-    let at = |t: f64, u: f64, z: f64| {
-        [
-            mid[0] + t * dir[0] + u * perp[0],
-            mid[1] + t * dir[1] + u * perp[1],
-            mid[2] + z,
-        ]
-    };
-    let pos = vec![
-        [0.0, 0.0, 0.0],
-        [1.02, 0.0, 0.0],
-        [0.5, 0.0, -0.3],
-        at(-0.5, 0.0, 0.0),
-        at(0.5, 0.0, 0.0),
-        at(0.1, h, 0.0),
-        at(-0.1, -h * cb, h * sb),
-    ];
-    let tris = vec![[0, 1, 2], [3, 4, 5], [4, 3, 6]];
-    (pos, tris)
-}
 
 fn bend_weight_of_f(pos: &[P]) -> f64 {
     let v = |i: usize| Vector::new(pos[i][0], pos[i][1], pos[i][2]);

@@ -11,38 +11,9 @@
 
 mod common;
 use cleft_contact::{ContactOptions, SelfContact, Stiffness};
-use common::P;
+use common::{P, crease};
 
 const GAP: f64 = 0.04;
-
-/// As in `frozen_bends.rs`: edge E (nodes 0, 1) a free edge along x; edge F (nodes 3, 4),
-/// 1 m long, crossing E at 10° within the gap, between two faces 2.5 cm wide folded by
-/// `beta_deg` about F.
-fn crease(beta_deg: f64) -> (Vec<P>, Vec<[u32; 3]>) {
-    let (s10, c10) = 10f64.to_radians().sin_cos();
-    let mid = [0.51, 0.0, 0.036];
-    let dir = [c10, s10, 0.0];
-    let perp = [-s10, c10, 0.0];
-    let h = 0.025;
-    let (sb, cb) = beta_deg.to_radians().sin_cos();
-    let at = |t: f64, u: f64, z: f64| {
-        [
-            mid[0] + t * dir[0] + u * perp[0],
-            mid[1] + t * dir[1] + u * perp[1],
-            mid[2] + z,
-        ]
-    };
-    let pos = vec![
-        [0.0, 0.0, 0.0],
-        [1.02, 0.0, 0.0],
-        [0.5, 0.0, -0.3],
-        at(-0.5, 0.0, 0.0),
-        at(0.5, 0.0, 0.0),
-        at(0.1, h, 0.0),
-        at(-0.1, -h * cb, h * sb),
-    ];
-    (pos, vec![[0, 1, 2], [3, 4, 5], [4, 3, 6]])
-}
 
 fn contact_with(edge_edge: bool) -> SelfContact {
     let (pos, tris) = crease(2.2);
