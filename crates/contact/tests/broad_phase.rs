@@ -67,10 +67,9 @@ fn brute(pos: &[P], tris: &[[u32; 3]], r: f64) -> cleft_contact::CandidatePairs 
 /// the gap; one per edge (node) within the gap that is the closest feature of every triangle
 /// containing it (triangles through the vertex itself excluded). Edge–edge: interior closest points on both
 /// edges, within the gap, non-zero weight (end/parallel fade times both bend weights).
-/// `bend_pos`: the positions of the last bend pass (the bend weights are frozen between
-/// passes, `ContactStats::bends_refreshed`).
-/// Force-carrying pairs at `pos`; the bend weights are monotone within the step: each edge's
-/// is the largest its geometry gave at the bend passes so far (`bend_passes`, oldest first).
+/// `bend_passes`: the positions of every bend pass so far (`ContactStats::bends_refreshed`;
+/// the weights are frozen between passes and monotone within the step, so each edge's is the
+/// largest its geometry gave at those passes).
 fn brute_active(pos: &[P], bend_passes: &[Vec<P>], tris: &[[u32; 3]], gap: f64) -> (usize, usize) {
     #[derive(PartialEq)]
     enum F {
