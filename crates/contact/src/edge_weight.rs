@@ -73,9 +73,9 @@
 //! the edges' rises go up and down by a few per cent of the gap as the pleats settle, and
 //! with weights that followed them down as well as up, pass after pass (a pass every ~6
 //! iterations on nasa-b1's seed) switched force steps `Δb·k(g−d)` on and off: the seed
-//! stalled at a residual of 2.7e-3 with a shallow cleft. A monotone weight changes a bounded
-//! number of times (it can only rise, to at most 1), so the steps die out as the film comes to
-//! rest. The cost is that an edge bent once in a step and flat again keeps its edge–edge
+//! stalled at a residual of 2.7e-3 with a shallow cleft. A monotone weight's total change
+//! within a step is bounded (it can only rise, to at most 1), so the steps die out as the film
+//! comes to rest. The cost is that an edge bent once in a step and flat again keeps its edge–edge
 //! pairs: where it lies on another sheet, those add to the vertex–triangle pairs' force
 //! (conservatively: a larger penalty, not a jump) until the next step.
 

@@ -219,15 +219,14 @@ proptest! {
         let mut c = SelfContact::new(pos.len(), &tris, gap, opts).unwrap();
         let mut f = vec![[0.0; 3]; pos.len()];
         let mut rng = Rng(seed ^ 0xABCD);
-        let mut bend_pos = pos.clone();
         let mut bend_passes: Vec<Vec<P>> = Vec::new();
         for step in 0..moves {
             let s = c.compute(&pos, &mut f).unwrap();
             if s.bends_refreshed {
-                bend_pos.clone_from(&pos);
                 bend_passes.push(pos.clone());
             }
             prop_assert!(step > 0 || s.bends_refreshed, "a first bend pass");
+            let last_pass = bend_passes.last().expect("the first evaluation is a bend pass");
             if s.list_rebuilt {
                 // Right after a broad phase the list is exactly the pairs within r (with the
                 // margin of this list: it adapts to the motion).
@@ -240,7 +239,7 @@ proptest! {
                     .iter()
                     .copied()
                     .filter(|(e, f)| {
-                        eligible(&bend_pos, &tris, *e, gap) && eligible(&bend_pos, &tris, *f, gap)
+                        eligible(last_pass, &tris, *e, gap) && eligible(last_pass, &tris, *f, gap)
                     })
                     .collect();
                 let (cvt, cee) = c.candidates();
