@@ -15,6 +15,15 @@
 //! lobe centre line (`j → 2k−1−j`) and across the equator (`i → m−1−i`, `m` even), so every lobe
 //! is mirror-symmetric about both.
 //!
+//! Numbering: nodes station by station (`i`), within a station lobe by lobe (`l`), then across
+//! the lobe (`j`); film triangles and tendon bars the same way, division by division (the cells
+//! of row `i` of every lobe, then row `i + 1`). So the solver's element pass reads the corner
+//! positions of two neighbouring stations, and its node gather (each node sums its triangles and
+//! bar ends in index order) reads element forces written a few records apart. Numbered lobe by
+//! lobe instead (until 2026-12-23), the gather jumped from lobe to lobe by a lobe's whole block of
+//! triangles, and by a seam's whole run of bars; on the 54 400-triangle hull that made the
+//! element force stage about 9% slower (docs/PERFORMANCE.md, "Solver loop", item 7).
+//!
 //! Reference configuration: by default each triangle's initial 3-D shape laid flat in a frame whose
 //! x axis is the meridional direction (the projection of `∂P/∂s` on the triangle plane), so the
 //! initial shape is stress-free; optionally the flat gore `(s, −w)` of the design's widths.
@@ -196,29 +205,31 @@ fn build(design: &Design, res: Resolution, sector: bool) -> BalloonMesh {
             }
         }
     }
-    for l in 0..lobes {
-        let mut r = lobe0_reference.iter();
-        for i in 0..m {
+    // Triangles and bars are numbered division by division, like the nodes (module docs,
+    // "numbering"): row i of every lobe, then row i + 1.
+    for i in 0..m {
+        for l in 0..lobes {
             for j in 0..cells {
-                for t in cell_triangles(i, j, k) {
+                for (q, t) in cell_triangles(i, j, k).into_iter().enumerate() {
                     mesh.triangles.push(t.map(|(ii, jj)| id(ii, l, jj)));
-                    mesh.reference.push(*r.next().unwrap());
+                    mesh.reference
+                        .push(lobe0_reference[(i * cells + j) * 2 + q]);
                     mesh.triangle_lobe.push(l as u32);
                 }
             }
         }
     }
     for l in 0..lobes {
-        let seam: Vec<u32> = (0..=m).map(|i| id(i, l, 0)).collect();
-        for w in seam.windows(2) {
-            mesh.bars.push([w[0], w[1]]);
-            mesh.bar_length.push(norm(sub(
-                mesh.nodes[w[1] as usize],
-                mesh.nodes[w[0] as usize],
-            )));
+        mesh.seams.push((0..=m).map(|i| id(i, l, 0)).collect());
+    }
+    for i in 0..m {
+        for (l, seam) in mesh.seams.iter().enumerate() {
+            let (a, b) = (seam[i], seam[i + 1]);
+            mesh.bars.push([a, b]);
+            mesh.bar_length
+                .push(norm(sub(mesh.nodes[b as usize], mesh.nodes[a as usize])));
             mesh.bar_seam.push(l as u32);
         }
-        mesh.seams.push(seam);
     }
     mesh.bottom_rim = (0..per_station as u32).collect();
     mesh.top_rim = (0..per_station as u32)

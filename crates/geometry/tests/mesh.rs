@@ -330,3 +330,32 @@ fn reference_unstrained_nasa_b1_hull_volume_converges_to_6876_9_ca_and_6856_2_cr
         );
     }
 }
+
+/// The hull numbers its triangles and bars division by division, as its nodes (build.rs,
+/// "numbering"): the lowest station of each element never falls along the index, and every
+/// lobe's row `i` comes before any lobe's row `i + 1`. The solver's node gather reads each
+/// node's elements in index order, and this keeps them a few records apart (a node's triangles
+/// within two rows of the hull) instead of a lobe's block apart.
+#[test]
+fn hull_numbers_triangles_and_bars_division_by_division() {
+    let mesh = build_hull(&design("nasa-b1"), res(8, 2));
+    let low = |nodes: &[u32]| nodes.iter().map(|&n| mesh.node_station[n as usize]).min().unwrap();
+    let tri_rows: Vec<u32> = mesh.triangles.iter().map(|t| low(t)).collect();
+    let bar_rows: Vec<u32> = mesh.bars.iter().map(|b| low(b)).collect();
+    assert!(tri_rows.windows(2).all(|w| w[0] <= w[1]), "triangle rows out of order");
+    assert!(bar_rows.windows(2).all(|w| w[0] <= w[1]), "bar rows out of order");
+    let per_row = mesh.triangles.len() / mesh.divisions;
+    for (t, &row) in tri_rows.iter().enumerate() {
+        assert_eq!(row as usize, t / per_row, "triangle {t}");
+    }
+    // a node's triangles lie within the two rows it borders
+    let mut span: HashMap<u32, (usize, usize)> = HashMap::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for &n in tri {
+            let e = span.entry(n).or_insert((t, t));
+            e.0 = e.0.min(t);
+            e.1 = e.1.max(t);
+        }
+    }
+    assert!(span.values().all(|&(a, b)| b - a < 2 * per_row));
+}
