@@ -339,11 +339,23 @@ fn reference_unstrained_nasa_b1_hull_volume_converges_to_6876_9_ca_and_6856_2_cr
 #[test]
 fn hull_numbers_triangles_and_bars_division_by_division() {
     let mesh = build_hull(&design("nasa-b1"), res(8, 2));
-    let low = |nodes: &[u32]| nodes.iter().map(|&n| mesh.node_station[n as usize]).min().unwrap();
+    let low = |nodes: &[u32]| {
+        nodes
+            .iter()
+            .map(|&n| mesh.node_station[n as usize])
+            .min()
+            .unwrap()
+    };
     let tri_rows: Vec<u32> = mesh.triangles.iter().map(|t| low(t)).collect();
     let bar_rows: Vec<u32> = mesh.bars.iter().map(|b| low(b)).collect();
-    assert!(tri_rows.windows(2).all(|w| w[0] <= w[1]), "triangle rows out of order");
-    assert!(bar_rows.windows(2).all(|w| w[0] <= w[1]), "bar rows out of order");
+    assert!(
+        tri_rows.windows(2).all(|w| w[0] <= w[1]),
+        "triangle rows out of order"
+    );
+    assert!(
+        bar_rows.windows(2).all(|w| w[0] <= w[1]),
+        "bar rows out of order"
+    );
     let per_row = mesh.triangles.len() / mesh.divisions;
     for (t, &row) in tri_rows.iter().enumerate() {
         assert_eq!(row as usize, t / per_row, "triangle {t}");

@@ -101,11 +101,12 @@ fn internal_and_pressure_forces(
                     ([[0.0; 3]; 3], 0.0)
                 };
                 let sec = &model.films[tri.section[e] as usize];
+                let dm_inv = &tri.dm_inv[e];
                 (*out, *force) = film_kernel(
                     &xs,
                     &vs,
-                    &tri.dm_inv[e],
-                    &tri.grad[e],
+                    dm_inv,
+                    &shape_gradients(dm_inv),
                     tri.area0[e],
                     sec,
                     time,
@@ -168,6 +169,16 @@ fn internal_and_pressure_forces(
     }
     ws.element_time += started.elapsed();
     s
+}
+
+/// The shape-function gradients `∇N_a` of a triangle from its `Dm⁻¹`: `∇N_2`, `∇N_3` are its
+/// rows and `∇N_1 = −(∇N_2 + ∇N_3)`, the formula the model builder stores in
+/// `Triangles::grad` (so the same bits). The element pass computes them instead of reading them:
+/// two additions against 48 bytes per triangle per iteration from memory.
+#[inline(always)]
+fn shape_gradients(dm_inv: &[[f64; 2]; 2]) -> [[f64; 2]; 3] {
+    let [g2, g3] = *dm_inv;
+    [[-(g2[0] + g3[0]), -(g2[1] + g3[1])], g2, g3]
 }
 
 /// `s += v`, component by component.
@@ -374,4 +385,55 @@ pub fn norm2(f: &[[f64; 3]]) -> f64 {
         s += v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shape_gradients;
+    use crate::model::{FilmSection, ModelBuilder};
+    use cleft_materials::FilmLaw;
+
+    /// The element pass's gradients are the stored ones bit for bit, on triangles of every
+    /// shape and orientation (the pass no longer reads `Triangles::grad`).
+    #[test]
+    fn shape_gradients_from_dm_inv_are_the_stored_ones_bit_for_bit() {
+        let mut b = ModelBuilder::new();
+        let film = b.add_film(FilmSection::new(
+            FilmLaw::Isotropic {
+                young: 1e9,
+                poisson: 0.3,
+            },
+            1e-5,
+            1e3,
+        ));
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..200 {
+            let r: [[f64; 2]; 3] = [[rnd(), rnd()], [rnd(), rnd()], [rnd(), rnd()]];
+            // counter-clockwise, so the area is positive
+            let det = (r[1][0] - r[0][0]) * (r[2][1] - r[0][1])
+                - (r[2][0] - r[0][0]) * (r[1][1] - r[0][1]);
+            let r = if det > 0.0 { r } else { [r[0], r[2], r[1]] };
+            if det.abs() < 1e-3 {
+                continue;
+            }
+            let n = [r[0], r[1], r[2]].map(|p| b.add_node([p[0], p[1], 0.0]));
+            b.add_triangle(n, r, film);
+        }
+        let model = b.build().unwrap();
+        let t = &model.triangles;
+        assert!(t.dm_inv.len() > 150);
+        for (d, g) in t.dm_inv.iter().zip(&t.grad) {
+            let c = shape_gradients(d);
+            for a in 0..3 {
+                assert_eq!(c[a][0].to_bits(), g[a][0].to_bits());
+                assert_eq!(c[a][1].to_bits(), g[a][1].to_bits());
+            }
+        }
+    }
 }
