@@ -1,0 +1,222 @@
+//! A diagnostic of the contact-on stall (docs/VALIDATION.md, stall item 20): one film folded
+//! onto itself like a hairpin, its upper layer pressed onto its lower one, relaxed under each
+//! vertex rule. Prints one line per case: converged or not, the relative residual, the
+//! iterations, the most pairs that carried force, how low the upper layer came (in gaps) and
+//! the intersecting pairs. It asserts nothing: it is a probe, not a test.
+//!
+//!     cargo run --release -p cleft-core --example fold_probe -- [CAP] [dead]
+//!
+//! `CAP`: iterations per increment (default 20 000; 4 increments). `dead`: a dead load of the
+//! same magnitude along −z instead of the follower pressure.
+//!
+//! The strip is 0.2 m wide (4 cells of h = 5 cm): 10 cells lying fixed on z = 0, `nb` cells
+//! bent through a half circle of radius `nb·h/π` (1 cell: 1.6 cm; 2 cells: 3.2 cm), and 10
+//! cells of upper layer lying back over the lower one at twice that radius. 60 Pa on the upper
+//! layer's triangles pushes it onto the lower layer; its far edge is held where it starts, or
+//! free. Film E·t = 1 kN/m, ν = 0.3, stress-free as built (the bend's chords a little slack);
+//! gap 0.2 × the cells' altitude (7.1 mm), as the balloons take it.
+
+use cleft_core::contact::{ContactOptions, VertexRule, count_intersections};
+use cleft_core::materials::FilmLaw;
+use cleft_core::{
+    Amplitude, BodyLoad, ExternalLoad, FilmSection, LoadContext, ModelBuilder, NoObserver,
+    RelaxSettings, Simulation, Step,
+};
+
+struct Pressure {
+    p: f64,
+    tris: Vec<[u32; 3]>,
+    dead: bool,
+}
+
+impl ExternalLoad for Pressure {
+    fn name(&self) -> &str {
+        "probe pressure"
+    }
+    fn add_forces(
+        &mut self,
+        ctx: &LoadContext<'_>,
+        x: &[[f64; 3]],
+        f: &mut [[f64; 3]],
+        _body: &mut [BodyLoad],
+    ) {
+        let s = -self.p * ctx.factor / 6.0;
+        for t in &self.tris {
+            let [a, b, c] = t.map(|i| x[i as usize]);
+            let (u, v) = (
+                [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+                [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
+            );
+            let mut n = [
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ];
+            if self.dead {
+                // the same magnitude on the reference area (h²/2 = 1.25e-3 m²), along −z
+                n = [0.0, 0.0, -2.0 * 1.25e-3];
+            }
+            for &i in t {
+                for k in 0..3 {
+                    f[i as usize][k] += s * n[k];
+                }
+            }
+        }
+    }
+}
+
+/// nu cells along u (h each): 10 lower, nb in the bend, the rest upper.
+fn run(rule: VertexRule, far_edge_held: bool, nb: usize, cap: u64, dead: bool) {
+    let h = 0.05;
+    let (n_low, n_up, nv) = (10usize, 10usize, 4usize);
+    let nu = n_low + nb + n_up;
+    let l1 = n_low as f64 * h;
+    let arc = nb as f64 * h;
+    let r = arc / std::f64::consts::PI;
+    let gap = 0.2 * h / 2f64.sqrt();
+    let map = |u: f64, v: f64| -> [f64; 3] {
+        if u <= l1 {
+            [u, v, 0.0]
+        } else if u <= l1 + arc {
+            let ph = (u - l1) / r;
+            [l1 + r * ph.sin(), v, r - r * ph.cos()]
+        } else {
+            [l1 - (u - l1 - arc), v, 2.0 * r]
+        }
+    };
+    let mut b = ModelBuilder::new();
+    let f = b.add_film(FilmSection::new(
+        FilmLaw::isotropic(1.0e7, 0.3),
+        1.0e-4,
+        1000.0,
+    ));
+    let mut ids = Vec::new();
+    for j in 0..=nv {
+        for i in 0..=nu {
+            let (u, v) = (i as f64 * h, j as f64 * h);
+            ids.push(b.add_node(map(u, v)));
+        }
+    }
+    let id = |i: usize, j: usize| j * (nu + 1) + i;
+    let mut upper_tris = Vec::new();
+    for j in 0..nv {
+        for i in 0..nu {
+            let (a, bb, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            let local = if (i + j) % 2 == 0 {
+                [[a, bb, c], [a, c, d]]
+            } else {
+                [[a, bb, d], [bb, c, d]]
+            };
+            for t in local {
+                let nodes = t.map(|k| ids[k] as u32);
+                let uv = t.map(|k| {
+                    let (ii, jj) = (k % (nu + 1), k / (nu + 1));
+                    [ii as f64 * h, jj as f64 * h]
+                });
+                b.add_triangle(nodes, uv, f);
+                if i >= n_low + nb {
+                    upper_tris.push(nodes);
+                }
+            }
+        }
+    }
+    let lower: Vec<u32> = (0..=nv)
+        .flat_map(|j| (0..=n_low).map(move |i| (i, j)))
+        .map(|(i, j)| ids[id(i, j)] as u32)
+        .collect();
+    let far: Vec<u32> = (0..=nv).map(|j| ids[id(nu, j)] as u32).collect();
+    let mut sim = Simulation::new(b.build().unwrap());
+    sim.constraints.fix_all(&lower, &sim.state);
+    if far_edge_held {
+        sim.constraints.fix_all(&far, &sim.state);
+    }
+    sim.add_load(
+        Box::new(Pressure {
+            p: -60.0,
+            tris: upper_tris.clone(),
+            dead,
+        }),
+        Amplitude::Linear {
+            t0: 0.0,
+            t1: 1.0,
+            a0: 0.0,
+            a1: 1.0,
+        },
+    );
+    let opts = ContactOptions {
+        vertex_rule: rule,
+        ..ContactOptions::default()
+    };
+    sim.enable_contact(gap, opts).unwrap();
+    let set = RelaxSettings {
+        increments: 4,
+        max_iterations: cap,
+        ..RelaxSettings::default()
+    };
+    let step = Step::quasi_static("press", 1.0, set);
+    let out = sim.run_step(&step, &mut NoObserver);
+    let (conv, res, it, pairs) = match &out {
+        Ok(r) => (
+            true,
+            r.residual.unwrap_or(0.0),
+            r.iterations,
+            r.contact.map(|c| c.max_active_pairs),
+        ),
+        Err(cleft_core::CoreError::NotConverged {
+            residual,
+            iterations,
+            report,
+            ..
+        }) => (
+            false,
+            *residual,
+            *iterations,
+            report.contact.map(|c| c.max_active_pairs),
+        ),
+        Err(e) => panic!("{e}"),
+    };
+    let low = upper_tris
+        .iter()
+        .flatten()
+        .map(|&i| sim.state.x[i as usize][2])
+        .fold(f64::INFINITY, f64::min);
+    let xint = count_intersections(&sim.state.x, &sim.model.triangles.nodes);
+    // Where the out-of-balance force sits at the end (the last residual's forces: film, load
+    // and contact): across the layers (z) or along them (x, y), over the free nodes.
+    let mut held = vec![false; sim.model.n_nodes()];
+    for &i in lower
+        .iter()
+        .chain(if far_edge_held { &far[..] } else { &[][..] })
+    {
+        held[i as usize] = true;
+    }
+    let (mut rz, mut rxy) = (0.0, 0.0);
+    for (a, (fe, fi)) in sim.fields.f_ext.iter().zip(&sim.fields.f_int).enumerate() {
+        if !held[a] {
+            rz += (fe[2] - fi[2]).powi(2);
+            rxy += (fe[0] - fi[0]).powi(2) + (fe[1] - fi[1]).powi(2);
+        }
+    }
+    let share_z = rz / (rz + rxy).max(1e-300);
+    println!(
+        "dead {dead} rule {:?} far_held {far_edge_held} nb {nb} r {:.4} gap {:.4}: converged {conv} residual {res:.2e} iterations {it} pairs {pairs:?} lowest upper z {low:.4} ({:.2} gaps) intersections {xint} residual² across the layers {:.0}%",
+        rule,
+        r,
+        gap,
+        low / gap,
+        100.0 * share_z
+    );
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let cap = args.first().and_then(|s| s.parse().ok()).unwrap_or(20_000);
+    let dead = args.iter().any(|a| a == "dead");
+    for nb in [1, 2] {
+        for held in [true, false] {
+            for rule in [VertexRule::Ownership, VertexRule::InclusionExclusion] {
+                run(rule, held, nb, cap, dead);
+            }
+        }
+    }
+}
