@@ -108,7 +108,7 @@ fn run(rule: VertexRule, far_edge_held: bool, nb: usize, cap: u64, dead: bool) {
                 [[a, bb, d], [bb, c, d]]
             };
             for t in local {
-                let nodes = t.map(|k| ids[k] as u32);
+                let nodes = t.map(|k| ids[k]);
                 let uv = t.map(|k| {
                     let (ii, jj) = (k % (nu + 1), k / (nu + 1));
                     [ii as f64 * h, jj as f64 * h]
@@ -122,9 +122,9 @@ fn run(rule: VertexRule, far_edge_held: bool, nb: usize, cap: u64, dead: bool) {
     }
     let lower: Vec<u32> = (0..=nv)
         .flat_map(|j| (0..=n_low).map(move |i| (i, j)))
-        .map(|(i, j)| ids[id(i, j)] as u32)
+        .map(|(i, j)| ids[id(i, j)])
         .collect();
-    let far: Vec<u32> = (0..=nv).map(|j| ids[id(nu, j)] as u32).collect();
+    let far: Vec<u32> = (0..=nv).map(|j| ids[id(nu, j)]).collect();
     let mut sim = Simulation::new(b.build().unwrap());
     sim.constraints.fix_all(&lower, &sim.state);
     if far_edge_held {
