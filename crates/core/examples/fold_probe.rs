@@ -1,8 +1,9 @@
 //! A diagnostic of the contact-on stall (docs/VALIDATION.md, stall item 20): one film folded
 //! onto itself like a hairpin, its upper layer pressed onto its lower one, relaxed under each
 //! vertex rule. Prints one line per case: converged or not, the relative residual, the
-//! iterations, the most pairs that carried force, how low the upper layer came (in gaps) and
-//! the intersecting pairs. It asserts nothing: it is a probe, not a test.
+//! iterations, the most pairs that carried force, how low the upper layer came (in gaps), the
+//! intersecting pairs, and the share of the free nodes' squared residual across the layers
+//! (along z; the rest is along them). It asserts nothing: it is a probe, not a test.
 //!
 //!     cargo run --release -p cleft-core --example fold_probe -- [CAP] [dead]
 //!
