@@ -18,49 +18,39 @@
 //! gap 0.2 × the cells' altitude (7.1 mm), as the balloons take it.
 
 use cleft_core::contact::{ContactOptions, VertexRule, count_intersections};
-use cleft_core::materials::FilmLaw;
 use cleft_core::{
-    Amplitude, BodyLoad, ExternalLoad, FilmSection, LoadContext, ModelBuilder, NoObserver,
-    RelaxSettings, Simulation, Step,
+    Amplitude, BodyLoad, ExternalLoad, LoadContext, ModelBuilder, NoObserver, RelaxSettings,
+    Simulation, Step,
 };
 
-struct Pressure {
+/// The contact tests' sheet builder and follower pressure.
+#[path = "../tests/common/mod.rs"]
+mod common;
+use common::{Pressure, sheet};
+
+/// A dead load along −z on the listed triangles: `p·A₀/3` on each corner, `A₀ = h²/2` the
+/// reference area of this probe's triangles.
+struct DeadLoad {
     p: f64,
+    area0: f64,
     tris: Vec<[u32; 3]>,
-    dead: bool,
 }
 
-impl ExternalLoad for Pressure {
+impl ExternalLoad for DeadLoad {
     fn name(&self) -> &str {
-        "probe pressure"
+        "probe dead load"
     }
     fn add_forces(
         &mut self,
         ctx: &LoadContext<'_>,
-        x: &[[f64; 3]],
+        _x: &[[f64; 3]],
         f: &mut [[f64; 3]],
         _body: &mut [BodyLoad],
     ) {
-        let s = -self.p * ctx.factor / 6.0;
+        let fz = -self.p * ctx.factor * self.area0 / 3.0;
         for t in &self.tris {
-            let [a, b, c] = t.map(|i| x[i as usize]);
-            let (u, v) = (
-                [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
-                [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
-            );
-            let mut n = [
-                u[1] * v[2] - u[2] * v[1],
-                u[2] * v[0] - u[0] * v[2],
-                u[0] * v[1] - u[1] * v[0],
-            ];
-            if self.dead {
-                // the same magnitude on the reference area (h²/2 = 1.25e-3 m²), along −z
-                n = [0.0, 0.0, -2.0 * 1.25e-3];
-            }
             for &i in t {
-                for k in 0..3 {
-                    f[i as usize][k] += s * n[k];
-                }
+                f[i as usize][2] += fz;
             }
         }
     }
@@ -86,41 +76,15 @@ fn run(rule: VertexRule, far_edge_held: bool, nb: usize, cap: u64, dead: bool) {
         }
     };
     let mut b = ModelBuilder::new();
-    let f = b.add_film(FilmSection::new(
-        FilmLaw::isotropic(1.0e7, 0.3),
-        1.0e-4,
-        1000.0,
-    ));
-    let mut ids = Vec::new();
-    for j in 0..=nv {
-        for i in 0..=nu {
-            let (u, v) = (i as f64 * h, j as f64 * h);
-            ids.push(b.add_node(map(u, v)));
-        }
-    }
+    let (ids, tris) = sheet(&mut b, nu, nv, h, 1.0, map);
     let id = |i: usize, j: usize| j * (nu + 1) + i;
-    let mut upper_tris = Vec::new();
-    for j in 0..nv {
-        for i in 0..nu {
-            let (a, bb, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            let local = if (i + j) % 2 == 0 {
-                [[a, bb, c], [a, c, d]]
-            } else {
-                [[a, bb, d], [bb, c, d]]
-            };
-            for t in local {
-                let nodes = t.map(|k| ids[k]);
-                let uv = t.map(|k| {
-                    let (ii, jj) = (k % (nu + 1), k / (nu + 1));
-                    [ii as f64 * h, jj as f64 * h]
-                });
-                b.add_triangle(nodes, uv, f);
-                if i >= n_low + nb {
-                    upper_tris.push(nodes);
-                }
-            }
-        }
-    }
+    // `sheet` makes two triangles per cell, cell (i, j) at 2·(j·nu + i)
+    let upper_tris: Vec<[u32; 3]> = tris
+        .iter()
+        .enumerate()
+        .filter(|(t, _)| (t / 2) % nu >= n_low + nb)
+        .map(|(_, t)| *t)
+        .collect();
     let lower: Vec<u32> = (0..=nv)
         .flat_map(|j| (0..=n_low).map(move |i| (i, j)))
         .map(|(i, j)| ids[id(i, j)])
@@ -131,12 +95,21 @@ fn run(rule: VertexRule, far_edge_held: bool, nb: usize, cap: u64, dead: bool) {
     if far_edge_held {
         sim.constraints.fix_all(&far, &sim.state);
     }
-    sim.add_load(
+    let load: Box<dyn ExternalLoad> = if dead {
+        Box::new(DeadLoad {
+            p: 60.0,
+            area0: 0.5 * h * h,
+            tris: upper_tris.clone(),
+        })
+    } else {
+        // the upper layer lies upside down (its normals point down): −p pushes it down
         Box::new(Pressure {
             p: -60.0,
             tris: upper_tris.clone(),
-            dead,
-        }),
+        })
+    };
+    sim.add_load(
+        load,
         Amplitude::Linear {
             t0: 0.0,
             t1: 1.0,

@@ -7,110 +7,13 @@
 //! the pressure's resultant.
 
 use cleft_core::contact::{ContactOptions, count_intersections};
-use cleft_core::materials::FilmLaw;
 use cleft_core::{
-    Amplitude, ExplicitSettings, ExternalLoad, FilmSection, Gravity, LoadContext, Model,
-    ModelBuilder, NoObserver, RelaxSettings, Simulation, Step, StepReport,
+    Amplitude, ExplicitSettings, Gravity, Model, ModelBuilder, NoObserver, RelaxSettings,
+    Simulation, Step, StepReport,
 };
 
-/// Isotropic film: E = 10 MPa, ν = 0.3, t = 0.1 mm, ρ = 1000 kg/m³ (E·t = 1 kN/m, 0.1 kg/m²).
-fn film() -> FilmSection {
-    FilmSection::new(FilmLaw::isotropic(1.0e7, 0.3), 1.0e-4, 1000.0)
-}
-
-/// Adds an `nx × ny` grid of cells `h` (alternating diagonals, counter-clockwise seen from
-/// +z) with nodes at `map(u, v)` and the reference shape `(u, v)·pre` (`pre < 1`: the sheet is
-/// prestretched by 1/pre). Returns the node ids (row-major, `(nx+1)·(ny+1)`) and the
-/// triangles.
-fn sheet(
-    b: &mut ModelBuilder,
-    nx: usize,
-    ny: usize,
-    h: f64,
-    pre: f64,
-    map: impl Fn(f64, f64) -> [f64; 3],
-) -> (Vec<u32>, Vec<[u32; 3]>) {
-    let f = b.add_film(film());
-    let mut ids = Vec::new();
-    let mut uv = Vec::new();
-    for j in 0..=ny {
-        for i in 0..=nx {
-            let (u, v) = (i as f64 * h, j as f64 * h);
-            ids.push(b.add_node(map(u, v)));
-            uv.push([u * pre, v * pre]);
-        }
-    }
-    let id = |i: usize, j: usize| j * (nx + 1) + i;
-    let mut tris = Vec::new();
-    for j in 0..ny {
-        for i in 0..nx {
-            let (a, bb, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            let local = if (i + j) % 2 == 0 {
-                [[a, bb, c], [a, c, d]]
-            } else {
-                [[a, bb, d], [bb, c, d]]
-            };
-            for t in local {
-                let nodes = t.map(|k| ids[k]);
-                b.add_triangle(nodes, t.map(|k| uv[k]), f);
-                tris.push(nodes);
-            }
-        }
-    }
-    (ids, tris)
-}
-
-/// Boundary nodes of a grid made by [`sheet`].
-fn boundary(ids: &[u32], nx: usize, ny: usize) -> Vec<u32> {
-    let mut out = Vec::new();
-    for j in 0..=ny {
-        for i in 0..=nx {
-            if i == 0 || j == 0 || i == nx || j == ny {
-                out.push(ids[j * (nx + 1) + i]);
-            }
-        }
-    }
-    out
-}
-
-/// A uniform follower pressure `p` on the listed triangles, pushing against their normal
-/// (`−p·a/3` on each corner, `a = ½(x₂ − x₁)×(x₃ − x₁)` the current area vector).
-struct Pressure {
-    p: f64,
-    tris: Vec<[u32; 3]>,
-}
-
-impl ExternalLoad for Pressure {
-    fn name(&self) -> &str {
-        "test pressure"
-    }
-    fn add_forces(
-        &mut self,
-        ctx: &LoadContext<'_>,
-        x: &[[f64; 3]],
-        f: &mut [[f64; 3]],
-        _body: &mut [cleft_core::BodyLoad],
-    ) {
-        let s = -self.p * ctx.factor / 6.0;
-        for t in &self.tris {
-            let [a, b, c] = t.map(|i| x[i as usize]);
-            let (u, v) = (
-                [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
-                [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
-            );
-            let n = [
-                u[1] * v[2] - u[2] * v[1],
-                u[2] * v[0] - u[0] * v[2],
-                u[0] * v[1] - u[1] * v[0],
-            ];
-            for &i in t {
-                for k in 0..3 {
-                    f[i as usize][k] += s * n[k];
-                }
-            }
-        }
-    }
-}
+mod common;
+use common::{Pressure, boundary, film, sheet};
 
 /// Contact gap of every test: 1 cm, a quarter of the smallest triangle altitude (≈ 3.5 cm).
 const GAP: f64 = 0.01;
