@@ -21,8 +21,9 @@
 //! positions of two neighbouring stations, and its node gather (each node sums its triangles and
 //! bar ends in index order) reads element forces written a few records apart. Numbered lobe by
 //! lobe instead (until 2026-12-23), the gather jumped from lobe to lobe by a lobe's whole block of
-//! triangles, and by a seam's whole run of bars; on the 54 400-triangle hull that made the
-//! element force stage about 9% slower (docs/PERFORMANCE.md, "Solver loop", item 7).
+//! triangles, and by a seam's whole run of bars; on the 54 400-triangle hull the new numbering
+//! takes about a fifth off the element force stage (two threads; 9% with one;
+//! docs/PERFORMANCE.md, "Solver loop", item 7).
 //!
 //! Reference configuration: by default each triangle's initial 3-D shape laid flat in a frame whose
 //! x axis is the meridional direction (the projection of `∂P/∂s` on the triangle plane), so the
