@@ -68,6 +68,11 @@
 //! (`φ_A + φ_B − φ_crease`) instead of jumping — and the forces are its exact gradient (with one
 //! gap and stiffness; with node gaps the law is interpolated at each term's closest point, as
 //! [`vt_law`] does). The face term over a face's interior keeps the remembered side.
+//! The weights are those of the whole film, not recounted per vertex without its own star: so
+//! for a vertex lying in a flat film the terms of the film round it cancel (one minus one),
+//! however close its neighbours have been drawn, and a wrinkled film gathered in-plane below
+//! the gap is not pushed apart, where the ownership rule pushes it (a compression stiffness
+//! the tension-field film does not have; `tests/gathered_film.rs`).
 //!
 //! A vertex–vertex contact is seen from both vertices (each is a vertex within the gap of the
 //! other surface), as two offset vertices each over the other's face are.
@@ -651,7 +656,7 @@ impl SelfContact {
     /// small triangles (the ones at a balloon's fittings) would set a sub-millimetre gap for
     /// a hull of 20 cm triangles — a gap a relaxation's per-iteration motion, or the pressure
     /// pressing two layers together against the mass-scaled penalty, gets through. With
-    /// `g_i = f · (smallest altitude of the triangles at node i)` ([`gaps_from_altitudes`])
+    /// `g_i = f · (smallest altitude of the triangles at node i)` ([`crate::gaps_from_altitudes`])
     /// every pair's gap is below `f` times the altitude of the triangles round its vertex,
     /// so the flat-film condition holds pair by pair while the gap grows with the mesh.
     ///
