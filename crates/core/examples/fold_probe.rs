@@ -18,15 +18,12 @@
 //! gap 0.2 × the cells' altitude (7.1 mm), as the balloons take it.
 
 use cleft_core::contact::{ContactOptions, VertexRule, count_intersections};
-use cleft_core::{
-    Amplitude, BodyLoad, ExternalLoad, LoadContext, ModelBuilder, NoObserver, RelaxSettings,
-    Simulation, Step,
-};
+use cleft_core::{BodyLoad, ExternalLoad, LoadContext, ModelBuilder, NoObserver, Simulation};
 
-/// The contact tests' sheet builder and follower pressure.
+/// The contact tests' sheet builder, follower pressure, ramp and pressed-sheet step.
 #[path = "../tests/common/mod.rs"]
 mod common;
-use common::{Pressure, sheet};
+use common::{Pressure, outcome, pressed_step, ramp, sheet};
 
 /// A dead load along −z on the listed triangles: `p·A₀/3` on each corner, `A₀ = h²/2` the
 /// reference area of this probe's triangles.
@@ -108,47 +105,14 @@ fn run(rule: VertexRule, far_edge_held: bool, nb: usize, cap: u64, dead: bool) {
             tris: upper_tris.clone(),
         })
     };
-    sim.add_load(
-        load,
-        Amplitude::Linear {
-            t0: 0.0,
-            t1: 1.0,
-            a0: 0.0,
-            a1: 1.0,
-        },
-    );
+    sim.add_load(load, ramp());
     let opts = ContactOptions {
         vertex_rule: rule,
         ..ContactOptions::default()
     };
     sim.enable_contact(gap, opts).unwrap();
-    let set = RelaxSettings {
-        increments: 4,
-        max_iterations: cap,
-        ..RelaxSettings::default()
-    };
-    let step = Step::quasi_static("press", 1.0, set);
-    let out = sim.run_step(&step, &mut NoObserver);
-    let (conv, res, it, pairs) = match &out {
-        Ok(r) => (
-            true,
-            r.residual.unwrap_or(0.0),
-            r.iterations,
-            r.contact.map(|c| c.max_active_pairs),
-        ),
-        Err(cleft_core::CoreError::NotConverged {
-            residual,
-            iterations,
-            report,
-            ..
-        }) => (
-            false,
-            *residual,
-            *iterations,
-            report.contact.map(|c| c.max_active_pairs),
-        ),
-        Err(e) => panic!("{e}"),
-    };
+    let out = sim.run_step(&pressed_step(cap), &mut NoObserver);
+    let (conv, res, it, pairs) = outcome(&out);
     let low = upper_tris
         .iter()
         .flatten()

@@ -15,11 +15,11 @@
 //! `CAP`: iterations per increment (default 20 000).
 
 use cleft_core::contact::{ContactOptions, VertexRule, count_intersections};
-use cleft_core::{Amplitude, ModelBuilder, NoObserver, RelaxSettings, Simulation, Step};
+use cleft_core::{ModelBuilder, NoObserver, Simulation};
 
 #[path = "../tests/common/mod.rs"]
 mod common;
-use common::{Pressure, sheet};
+use common::{Pressure, outcome, pressed_step, ramp, sheet};
 
 const GAP: f64 = 0.01;
 
@@ -34,12 +34,7 @@ fn run(rule: VertexRule, one_sided: bool, cap: u64) {
             p: 60.0,
             tris: upper_tris.clone(),
         }),
-        Amplitude::Linear {
-            t0: 0.0,
-            t1: 1.0,
-            a0: 0.0,
-            a1: 1.0,
-        },
+        ramp(),
     );
     let opts = ContactOptions {
         vertex_rule: rule,
@@ -54,22 +49,8 @@ fn run(rule: VertexRule, one_sided: bool, cap: u64) {
         let stage = sim.contact.as_mut().unwrap();
         stage.contact_mut().set_node_excluded(&excluded).unwrap();
     }
-    let set = RelaxSettings {
-        increments: 4,
-        max_iterations: cap,
-        ..RelaxSettings::default()
-    };
-    let step = Step::quasi_static("press", 1.0, set);
-    let out = sim.run_step(&step, &mut NoObserver);
-    let (conv, res, it) = match &out {
-        Ok(r) => (true, r.residual.unwrap_or(0.0), r.iterations),
-        Err(cleft_core::CoreError::NotConverged {
-            residual,
-            iterations,
-            ..
-        }) => (false, *residual, *iterations),
-        Err(e) => panic!("{e}"),
-    };
+    let out = sim.run_step(&pressed_step(cap), &mut NoObserver);
+    let (conv, res, it, _) = outcome(&out);
     sim.evaluate();
     let fc = sim.contact.as_ref().unwrap().forces().to_vec();
     let norm: f64 = fc

@@ -13,7 +13,7 @@ use cleft_core::{
 };
 
 mod common;
-use common::{Pressure, boundary, film, sheet};
+use common::{Pressure, boundary, film, ramp, sheet};
 
 /// Contact gap of every test: 1 cm, a quarter of the smallest triangle altitude (≈ 3.5 cm).
 const GAP: f64 = 0.01;
@@ -58,12 +58,7 @@ fn add_pressure(sim: &mut Simulation, tris: &[[u32; 3]]) {
             p: 60.0,
             tris: tris.to_vec(),
         }),
-        Amplitude::Linear {
-            t0: 0.0,
-            t1: 1.0,
-            a0: 0.0,
-            a1: 1.0,
-        },
+        ramp(),
     );
 }
 

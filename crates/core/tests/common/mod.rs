@@ -1,9 +1,60 @@
-//! Film sheets and a follower pressure for the contact tests (`contact_sheets.rs`) and the
-//! folded-film probe (`examples/fold_probe.rs`, which includes this file by path).
+//! Film sheets, a follower pressure, its ramp and the pressed-sheet step for the contact tests
+//! (`contact_sheets.rs`) and the probes `examples/fold_probe.rs` and
+//! `examples/free_sheet_probe.rs`, which include this file by path.
 #![allow(dead_code)]
 
 use cleft_core::materials::FilmLaw;
-use cleft_core::{ExternalLoad, FilmSection, LoadContext, ModelBuilder};
+use cleft_core::{
+    Amplitude, CoreError, ExternalLoad, FilmSection, LoadContext, ModelBuilder, RelaxSettings,
+    Step, StepReport,
+};
+
+/// The ramp every pressed-sheet load follows: factor 0 at t = 0 to 1 at t = 1.
+pub fn ramp() -> Amplitude {
+    Amplitude::Linear {
+        t0: 0.0,
+        t1: 1.0,
+        a0: 0.0,
+        a1: 1.0,
+    }
+}
+
+/// The pressed-sheet step: quasi-static over t ∈ [0, 1], the default relaxation in four
+/// increments, at most `cap` iterations each.
+pub fn pressed_step(cap: u64) -> Step {
+    let set = RelaxSettings {
+        increments: 4,
+        max_iterations: cap,
+        ..RelaxSettings::default()
+    };
+    Step::quasi_static("press", 1.0, set)
+}
+
+/// A step's outcome, whether or not it reached its tolerance: converged, the relative
+/// residual, the iterations and the most contact pairs that carried force (None without
+/// contact). Any other error is a bug of the probe: it panics.
+pub fn outcome(out: &Result<StepReport, CoreError>) -> (bool, f64, u64, Option<usize>) {
+    match out {
+        Ok(r) => (
+            true,
+            r.residual.unwrap_or(0.0),
+            r.iterations,
+            r.contact.map(|c| c.max_active_pairs),
+        ),
+        Err(CoreError::NotConverged {
+            residual,
+            iterations,
+            report,
+            ..
+        }) => (
+            false,
+            *residual,
+            *iterations,
+            report.contact.map(|c| c.max_active_pairs),
+        ),
+        Err(e) => panic!("{e}"),
+    }
+}
 
 /// Isotropic film: E = 10 MPa, ν = 0.3, t = 0.1 mm, ρ = 1000 kg/m³ (E·t = 1 kN/m, 0.1 kg/m²).
 pub fn film() -> FilmSection {
