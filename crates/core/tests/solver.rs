@@ -1,11 +1,12 @@
 //! Solver checks: undamped explicit energy conservation, the bar-mass period, rigid bodies in
-//! equilibrium, and the same bits for 1 and 2 threads.
+//! equilibrium, the same bits for 1 and 2 threads, and where a capped step reports its
+//! residual.
 
 use cleft_core::materials::{Cable, FilmLaw};
 use cleft_core::procedure::shear::{ShearConfig, ShearMethod, run_shear};
 use cleft_core::{
-    Amplitude, ExplicitSettings, FilmSection, Gravity, ModelBuilder, NoObserver, RelaxSettings,
-    RigidBody, Simulation, Step, Tendon,
+    Amplitude, CoreError, ExplicitSettings, FilmSection, Gravity, ModelBuilder, NoObserver,
+    RESIDUAL_HOTSPOTS, RelaxSettings, RigidBody, Simulation, Step, Tendon,
 };
 
 /// A pre-stretched square membrane (boundary fixed at 1% biaxial stretch), interior nodes
@@ -297,4 +298,77 @@ fn an_interrupted_step_reports_the_iterations_it_did() {
             other => panic!("{}: expected Interrupted, got {:?}", step.name, other.err()),
         }
     }
+}
+
+/// Twelve point masses of 1, 2, …, 12 kg, each at the end of its own bar (1 m along x from a
+/// fixed anchor), in gravity, relaxed with a cap of 0 iterations: the step stops at rest, where
+/// each mass's out-of-balance force is its weight `m·g` straight down (the bars are
+/// unstretched and horizontal). So the report must list the ten heaviest, heaviest first,
+/// each with `m·g` and a share `m²/Σm²` of the squared residual, at its node's position; the
+/// anchors (fixed) never. A converged step lists none.
+#[test]
+fn a_capped_step_reports_the_nodes_that_hold_its_residual() {
+    let g = 9.80665;
+    let mut b = ModelBuilder::new();
+    let ten = b.add_tendon(Tendon {
+        cable: Cable { ea: 1000.0 },
+        mass_per_length: 0.0,
+    });
+    let mut anchors = Vec::new();
+    let mut ends = Vec::new();
+    for k in 0..12 {
+        let y = k as f64;
+        let a = b.add_node([0.0, y, 0.0]);
+        let c = b.add_node([1.0, y, 0.0]);
+        b.add_bar([a, c], 1.0, ten);
+        b.add_point_mass(c, (k + 1) as f64);
+        anchors.push(a);
+        ends.push(c);
+    }
+    let mut sim = Simulation::new(b.build().unwrap());
+    sim.constraints.fix_all(&anchors, &sim.state);
+    sim.add_load(Box::new(Gravity::default()), Amplitude::Constant(1.0));
+    let set = RelaxSettings {
+        max_iterations: 0,
+        ..RelaxSettings::default()
+    };
+    let err = sim
+        .run_step(&Step::quasi_static("hang", 1.0, set), &mut NoObserver)
+        .unwrap_err();
+    let CoreError::NotConverged { report, .. } = err else {
+        panic!("{err}")
+    };
+    let h = &report.residual_hotspots;
+    assert_eq!(h.len(), RESIDUAL_HOTSPOTS);
+    let sum_m2: f64 = (1..=12).map(|m| (m * m) as f64).sum();
+    for (i, spot) in h.iter().enumerate() {
+        let k = 11 - i; // the 12 kg mass first
+        let m = (k + 1) as f64;
+        assert_eq!(spot.node, ends[k], "entry {i}");
+        assert_eq!(spot.position, [1.0, k as f64, 0.0]);
+        assert!(
+            (spot.magnitude_n - m * g).abs() <= 1e-12 * m * g,
+            "{spot:?}"
+        );
+        assert!(
+            (spot.residual_n[2] + m * g).abs() <= 1e-12 * m * g,
+            "{spot:?}"
+        );
+        assert_eq!([spot.residual_n[0], spot.residual_n[1]], [0.0, 0.0]);
+        assert!((spot.share - m * m / sum_m2).abs() <= 1e-12, "{spot:?}");
+        assert_eq!(spot.contact_n, 0.0);
+    }
+
+    // the same model relaxed to its tolerance: nothing to report
+    let relaxed = RelaxSettings {
+        tolerance: 1e-6,
+        ..RelaxSettings::default()
+    };
+    let r = sim
+        .run_step(
+            &Step::quasi_static("hang on", 1.0, relaxed),
+            &mut NoObserver,
+        )
+        .unwrap();
+    assert!(r.converged && r.residual_hotspots.is_empty(), "{r:?}");
 }

@@ -425,6 +425,7 @@ fn run(
         wall_s: t0.elapsed().as_secs_f64(),
         element_force_s: report.element_force_s,
         contact: report.contact,
+        residual_hotspots: report.residual_hotspots,
     })
 }
 

@@ -29,7 +29,7 @@ use crate::measure::{Shape, StrainEnergy, cyclic_asymmetry, shape, strain_energy
 use crate::observer::Observer;
 use crate::procedure::step::{RelaxSettings, Step};
 use crate::rigid::{AxisMotion, BodyConstraint};
-use crate::solver::{Simulation, StepReport};
+use crate::solver::Simulation;
 
 /// Which part of the hull is solved.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -111,6 +111,11 @@ pub struct InflateStep {
     /// stage), when the simulation has a contact stage.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contact: Option<crate::solver::contact_stage::ContactReport>,
+    /// A step that stopped short of its tolerance: the nodes holding the most out-of-balance
+    /// force where it stopped ([`crate::StepReport::residual_hotspots`]); not written when
+    /// empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub residual_hotspots: Vec<crate::ResidualHotspot>,
 }
 
 /// The result of an inflation (whole-hull figures also for a sector).
@@ -315,15 +320,7 @@ pub fn inflate(
         let step = Step::quasi_static(name, 1.0, cfg.relax.clone()).with_contact(cfg.contact);
         let (report, ok) = match sim.run_step(&step, observer) {
             Ok(r) => (r, true),
-            Err(CoreError::NotConverged { residual, .. }) => (
-                StepReport {
-                    name: name.clone(),
-                    converged: false,
-                    residual: Some(residual),
-                    ..Default::default()
-                },
-                false,
-            ),
+            Err(CoreError::NotConverged { report, .. }) => (*report, false),
             Err(e) => return Err(e),
         };
         sim.evaluate();
@@ -338,6 +335,7 @@ pub fn inflate(
             wall_s: report.wall_s,
             element_force_s: report.element_force_s,
             contact: report.contact,
+            residual_hotspots: report.residual_hotspots,
         });
         if !(ok && report.converged) {
             converged = false;

@@ -365,6 +365,7 @@ pub(crate) fn run(
         wall_s: wall.elapsed().as_secs_f64(),
         element_force_s: sim.ws.element_time.as_secs_f64(),
         contact: crate::solver::contact_stage::report(sim),
+        residual_hotspots: Vec::new(),
     };
     obs.on_frame(&Frame {
         step_index: index,

@@ -158,6 +158,37 @@ pub struct StepReport {
     /// Self-contact statistics (`None` without a contact stage), see
     /// [`contact_stage::ContactReport`].
     pub contact: Option<contact_stage::ContactReport>,
+    /// Quasi-static steps that stop short of their tolerance (capped or interrupted): the nodes
+    /// with the largest out-of-balance force where they stopped, largest first (at most
+    /// [`RESIDUAL_HOTSPOTS`]; nodes with none left out). Empty for a converged step and for
+    /// explicit steps. Where a relaxation stalls, this says where: a few nodes holding most of
+    /// the residual point at a local cause (VALIDATION's stall items), a spread one at the
+    /// whole model still moving.
+    pub residual_hotspots: Vec<ResidualHotspot>,
+}
+
+/// How many nodes [`StepReport::residual_hotspots`] lists: ten, enough to tell one place from
+/// several and short enough to read in a summary.
+pub const RESIDUAL_HOTSPOTS: usize = 10;
+
+/// A node where a quasi-static step stopped with much of its out-of-balance force
+/// ([`StepReport::residual_hotspots`]).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ResidualHotspot {
+    /// Node index.
+    pub node: u32,
+    /// Its position where the step stopped, m.
+    pub position: [f64; 3],
+    /// Its out-of-balance force, N: applied loads and contact less internal forces, on its
+    /// free axes (what the relaxation's residual sums; a node tied to a rigid body has none of
+    /// its own, its share goes to the body).
+    pub residual_n: [f64; 3],
+    /// `|residual_n|`, N.
+    pub magnitude_n: f64,
+    /// Its share of the nodes' squared out-of-balance force (the rigid bodies' left out).
+    pub share: f64,
+    /// The magnitude of the contact force on it, N (0 without contact).
+    pub contact_n: f64,
 }
 
 /// Scratch buffers of the solver (apart from the State; nothing here is physical state).

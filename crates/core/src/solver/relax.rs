@@ -574,7 +574,51 @@ fn make_report(
         wall_s: wall.elapsed().as_secs_f64(),
         element_force_s: sim.ws.element_time.as_secs_f64(),
         contact: crate::solver::contact_stage::report(sim),
+        residual_hotspots: if converged {
+            Vec::new()
+        } else {
+            residual_hotspots(sim)
+        },
     }
+}
+
+/// [`StepReport::residual_hotspots`] from the last residual evaluation (`Workspace::resid`:
+/// free axes only, tied nodes zeroed) and the contact stage's last forces. Once per step that
+/// stops short: it allocates.
+fn residual_hotspots(sim: &Simulation) -> Vec<crate::solver::ResidualHotspot> {
+    let r = &sim.ws.resid;
+    let norm2 = |v: &[f64; 3]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    let total: f64 = r.iter().map(norm2).sum();
+    if total.is_nan() || total <= 0.0 {
+        return Vec::new();
+    }
+    let mut idx: Vec<u32> = (0..r.len() as u32)
+        .filter(|&a| norm2(&r[a as usize]) > 0.0)
+        .collect();
+    // largest first; ties by node index, so the list does not depend on the sort
+    idx.sort_unstable_by(|&a, &b| {
+        norm2(&r[b as usize])
+            .total_cmp(&norm2(&r[a as usize]))
+            .then(a.cmp(&b))
+    });
+    idx.truncate(crate::solver::RESIDUAL_HOTSPOTS);
+    let contact = sim.contact.as_ref().map(|c| c.forces());
+    idx.into_iter()
+        .map(|a| {
+            let ra = r[a as usize];
+            let m2 = norm2(&ra);
+            crate::solver::ResidualHotspot {
+                node: a,
+                position: sim.state.x[a as usize],
+                residual_n: ra,
+                magnitude_n: m2.sqrt(),
+                share: m2 / total,
+                contact_n: contact
+                    .and_then(|f| f.get(a as usize))
+                    .map_or(0.0, |f| norm2(f).sqrt()),
+            }
+        })
+        .collect()
 }
 
 fn frame(
