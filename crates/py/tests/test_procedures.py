@@ -433,6 +433,23 @@ def test_continue_unconverged_seed_runs_the_release_and_still_raises():
         assert not s["converged"] and not s["seed_converged"]
         assert s["release_converged"] == go_on
         assert any(n.startswith("release") for n in names) == go_on, names
+        # the capped seed says where its residual sits; the converged steps list nothing
+        spots = seed["residual_hotspots"]
+        assert len(spots) == 10
+        mags = [h["magnitude_n"] for h in spots]
+        assert mags == sorted(mags, reverse=True) and mags[-1] > 0
+        assert 0 < sum(h["share"] for h in spots) <= 1 + 1e-12
+        for h in spots:
+            assert h["magnitude_n"] == pytest.approx(np.linalg.norm(h["residual_n"]), rel=1e-12)
+        for st in s["steps"]:
+            if st["converged"]:
+                assert "residual_hotspots" not in st, st["name"]
+        if not go_on:
+            # the test stopped at the seed: its end state is where the seed stopped, so each
+            # hotspot's position is that node's row of the result's positions
+            x = ei.value.result.positions
+            for h in spots:
+                assert list(x[h["node"]]) == h["position"], h
 
 
 def test_cleft_test_design_dict_error():

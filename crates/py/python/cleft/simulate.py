@@ -272,7 +272,10 @@ class CleftTestResult:
     ``seed_intersections``), the tendon forces
     (``tendon_force_away_n``, ``…_max_n``, ``…_min_n``), ``height_m``, ``max_radius_m``,
     ``intersections``, ``contact``, ``converged``, ``iterations``, ``wall_s``, the follow-up
-    (``raised_…``, with ``raise_to``) and ``steps``.
+    (``raised_…``, with ``raise_to``) and ``steps`` (a step that stopped short of its tolerance
+    lists ``residual_hotspots``: the ten nodes with the largest out-of-balance force where it
+    stopped, with ``node``, ``position``, ``residual_n``, ``magnitude_n``, ``share`` and
+    ``contact_n``).
 
     Arrays of the full hull (n nodes, m triangles): ``symmetric_positions`` and ``positions``
     (the end state) (n, 3) m; ``symmetric_cylindrical`` (n, 3) ``(r, θ, z)`` of every node in the
