@@ -50,8 +50,8 @@ fn inclusion_exclusion_leaves_a_flat_gathered_film_alone_where_ownership_pushes_
     // (`exclusion_rings` 1). A vertex of a flat film lies in the film itself: seen from it, the
     // film outside its own star is the film less that star, and inclusion–exclusion with the
     // weights of the whole film (an interior edge −1, an interior node +1) counts it as one
-    // minus one, zero — wherever the film within the gap has its nodes, as long as it stays
-    // flat. So no force and no energy, to round-off, although hundreds of faces, edges and
+    // minus one, zero, as long as the film stays flat (reasoned; this test takes two uniform
+    // gatherings). So no force and no energy, to round-off, although hundreds of faces, edges and
     // nodes lie within the gap of some vertex. The ownership rule counts each owned feature
     // once and pushes the gathered film apart (a compression stiffness the tension-field film
     // does not have; `exclusion_rings` docs): its forces show that the film is within the gap
