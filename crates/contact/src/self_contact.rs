@@ -162,8 +162,12 @@ const SKIN_SEQUENTIAL_BELOW: usize = 16 * CHUNK;
 pub const BEND_REFRESH: f64 = 0.1;
 
 /// One chunk of the skin check: positions, positions at the last list build and at the last
-/// inner refresh; positions at the last bend pass and the node gaps.
-type SkinChunk<'a> = (((&'a [P], &'a [P]), &'a [P]), (&'a [P], &'a [f64]));
+/// inner refresh; positions at the last bend pass and the node gaps; the displacements since
+/// the last inner refresh (written).
+type SkinChunk<'a> = (
+    (((&'a [P], &'a [P]), &'a [P]), (&'a [P], &'a [f64])),
+    &'a mut [P],
+);
 
 /// `for_each` over the sequential or the parallel form of the same iterator (same items).
 macro_rules! for_each_split {
@@ -192,6 +196,10 @@ pub struct ContactStats {
     /// Of which in the narrow phase's inner lists (closer than `gap + 2·inner margin` at the
     /// last inner refresh).
     pub inner_candidates: usize,
+    /// Contact vertices whose vertex–triangle candidates the narrow phase evaluated (one of
+    /// them may be within its gap); the others were skipped as provably beyond it, by their
+    /// clearance at the last inner refresh and how far their nodes have moved since.
+    pub near_vertices: usize,
     /// Deepest penetration of the gap, `max (gap − d)` over active pairs, m (0 when none).
     /// Larger than `gap` means a vertex is through a face.
     pub max_penetration: f64,
@@ -413,6 +421,9 @@ pub struct SelfContact {
     inner_drift: f64,
     /// Positions at the last inner refresh.
     x_inner: Vec<P>,
+    /// Each node's displacement since the last inner refresh, as of the last skin check
+    /// (read by the narrow phase only while `inner_drift > 0`, i.e. not just after a refresh).
+    u_inner: Vec<P>,
     inner_valid: bool,
     ee: Vec<EeCand>,
     ee_chunks: Vec<Vec<EeCand>>,
@@ -584,6 +595,7 @@ impl SelfContact {
             ee_inner: Vec::new(),
             inner_drift: 0.0,
             x_inner: vec![[0.0; 3]; n_nodes],
+            u_inner: vec![[0.0; 3]; n_nodes],
             inner_valid: false,
             ee: Vec::new(),
             ee_chunks: Vec::new(),
@@ -901,11 +913,21 @@ impl SelfContact {
         let small = n < SKIN_SEQUENTIAL_BELOW;
         // The third figure: the largest squared displacement since the last bend pass, in
         // units of BEND_REFRESH × the node's own gap.
-        let skin = |(((xs, x0s), x1s), (xbs, gs)): SkinChunk<'_>| {
+        // Each node's displacement since the last inner refresh is kept for the narrow
+        // phase's relative drifts ([`Skip`]).
+        let skin = |((((xs, x0s), x1s), (xbs, gs)), us): SkinChunk<'_>| {
             let (mut m, mut mi, mut mb) = (0.0f64, 0.0f64, 0.0f64);
-            for ((((x, x0), x1), xb), g) in xs.iter().zip(x0s).zip(x1s).zip(xbs).zip(gs) {
+            for (((((x, x0), x1), xb), g), u) in xs
+                .iter()
+                .zip(x0s)
+                .zip(x1s)
+                .zip(xbs)
+                .zip(gs)
+                .zip(us.iter_mut())
+            {
                 let d2 = (x[0] - x0[0]).powi(2) + (x[1] - x0[1]).powi(2) + (x[2] - x0[2]).powi(2);
-                let di = (x[0] - x1[0]).powi(2) + (x[1] - x1[1]).powi(2) + (x[2] - x1[2]).powi(2);
+                *u = [x[0] - x1[0], x[1] - x1[1], x[2] - x1[2]];
+                let di = u[0].powi(2) + u[1].powi(2) + u[2].powi(2);
                 let db = (x[0] - xb[0]).powi(2) + (x[1] - xb[1]).powi(2) + (x[2] - xb[2]).powi(2);
                 m = if d2.is_finite() {
                     m.max(d2)
@@ -922,8 +944,11 @@ impl SelfContact {
             |a: (f64, f64, f64), b: (f64, f64, f64)| (a.0.max(b.0), a.1.max(b.1), a.2.max(b.2));
         let (worst, worst_inner, worst_bend) = if small {
             skin((
-                ((positions, &self.x_ref), &self.x_inner),
-                (&self.x_bend, &self.node_gap),
+                (
+                    ((positions, &self.x_ref), &self.x_inner),
+                    (&self.x_bend, &self.node_gap),
+                ),
+                &mut self.u_inner,
             ))
         } else {
             positions
@@ -935,6 +960,7 @@ impl SelfContact {
                         .par_chunks(CHUNK)
                         .zip(self.node_gap.par_chunks(CHUNK)),
                 )
+                .zip(self.u_inner.par_chunks_mut(CHUNK))
                 .map(skin)
                 .reduce(|| (0.0, 0.0, 0.0), max3)
         };
@@ -1628,8 +1654,14 @@ impl SelfContact {
         let normals = (self.bends_full && self.tri_normal.len() == tris.len())
             .then_some(self.tri_normal.as_slice());
         // A pair whose clearance (distance − its gap) was `reach` or more at the last inner
-        // refresh cannot be within its gap now (`vt_inner` docs).
+        // refresh cannot be within its gap now (`vt_inner` docs), nor one whose clearance
+        // exceeds its own nodes' relative drift ([`Skip`]).
         let reach = 2.0 * self.inner_drift;
+        let skip = Skip {
+            reach,
+            u: Some(&self.u_inner),
+        };
+        let skip = &skip;
 
         // Vertex–triangle, in chunks that start at a vertex's first candidate, so each
         // vertex's candidates are classified together (feature ownership, module docs).
@@ -1678,6 +1710,7 @@ impl SelfContact {
                 ),
             |(((cands, inner), (out, cls)), (min_d0, sided)): VtChunkItem<'_>| {
                 out.clear();
+                cls.near = 0;
                 if *min_d0 >= reach && !*sided {
                     return;
                 }
@@ -1685,15 +1718,24 @@ impl SelfContact {
                 while g0 < inner.len() {
                     let v = cands[inner[g0].0 as usize].v;
                     let mut g1 = g0 + 1;
-                    let mut near = may_touch(&cands[inner[g0].0 as usize], inner[g0].1, reach);
                     while g1 < inner.len() && cands[inner[g1].0 as usize].v == v {
-                        near |= may_touch(&cands[inner[g1].0 as usize], inner[g1].1, reach);
                         g1 += 1;
                     }
+                    let group = &inner[g0..g1];
+                    // Sides first: they need no positions. A vertex with a side (the common
+                    // case in a fold) is evaluated, its pairs marked far by `reach` alone.
+                    let sided = group.iter().any(|&(i, _)| cands[i as usize].side != 0);
+                    let near = sided
+                        || group.iter().any(|&(i, c0)| {
+                            let c = &cands[i as usize];
+                            skip.vt(c, &tris[c.t as usize], c0)
+                        });
+                    let skip = if sided { skip.global() } else { *skip };
                     if !near {
                         g0 = g1;
                         continue;
                     }
+                    cls.near += 1;
                     if let Some((edge_w, node_w)) = ie {
                         vertex_group_ie(
                             cands,
@@ -1704,7 +1746,7 @@ impl SelfContact {
                             (tris, tri_edges, edges),
                             node_law,
                             normals,
-                            reach,
+                            skip,
                             (edge_w, node_w),
                         );
                         g0 = g1;
@@ -1721,13 +1763,15 @@ impl SelfContact {
                         edges,
                         node_law,
                         normals,
-                        reach,
+                        skip,
                     );
                     g0 = g1;
                 }
                 *sided = inner.iter().any(|&(i, _)| cands[i as usize].side != 0);
             }
         );
+
+        stats.near_vertices = self.cls_chunks[..nvt].iter().map(|c| c.near).sum();
 
         if self.ee_act_chunks.len() < nee {
             self.ee_act_chunks.resize_with(nee, Vec::new);
@@ -1758,6 +1802,9 @@ impl SelfContact {
                     }
                     let c = &cands[i as usize];
                     let (e, f) = (edges[c.a as usize], edges[c.b as usize]);
+                    if !skip.ee(&e, &f, d0) {
+                        continue;
+                    }
                     let (p0, p1, q0, q1) = (x(e[0]), x(e[1]), x(f[0]), x(f[1]));
                     // The pair's gap: the smaller of its edges' (module docs of
                     // `set_node_gaps`); at most `gap`, the largest.
@@ -2111,12 +2158,89 @@ const FAR: PointTriangle = PointTriangle {
     in_face: false,
 };
 
-/// Whether a vertex–triangle candidate of clearance `d0` (distance − its gap) at the last inner
-/// refresh must be evaluated: it may be within its gap now (`d0 < reach = 2δ`), or it
-/// remembers a side (it was within the gap at its last evaluation).
-#[inline]
-fn may_touch(c: &VtCand, d0: f64, reach: f64) -> bool {
-    c.side != 0 || d0 < reach
+/// Which inner candidates the narrow phase may skip, from their clearance `c₀ = d₀ − g` at the
+/// last inner refresh (`d₀` the exact distance there, `g` the pair's gap bound) and how far
+/// their nodes have moved since.
+///
+/// With `u_i` node `i`'s displacement since the refresh, the closest point of a
+/// vertex–triangle pair moves with `Σ λ_c u_c` (`λ` its barycentric weights), so the distance
+/// changes by at most `|u_v − Σ λ_c u_c| ≤ max_c |u_v − u_c|`, and that of an edge–edge pair
+/// by at most `max_{i∈e, j∈f} |u_i − u_j|` (the same argument on both segments). A pair is
+/// provably beyond its gap while `c₀` is at least that *relative* drift. The relative drift is
+/// at most `2δ`, `δ` the largest displacement of any node (`reach`), which is the cheap test
+/// tried first and the one whole chunks are skipped by; the pair's own drift is computed only
+/// for a pair that fails it. A vertex's candidates are evaluated together (feature
+/// ownership) unless all are provably beyond their gaps; within an evaluated vertex that
+/// remembers a side (it carried force at its last evaluation, the common case in a fold)
+/// only `reach` marks pairs far, so a fold pays for no drifts. It matters where a region moves far without deforming: there
+/// `δ` is large and the relative drift small. (On the 12×2 clefting test of nasa-b1, where
+/// no pair ever carries force, the inner lists hold ≈ 20 000 candidates, mostly round the
+/// fittings, and the hull moves by metres in the seed: in an instrumented run, 99% of the
+/// per-pair tests that `δ` alone did not settle found the pair beyond its gap by this one;
+/// PERFORMANCE "Self-contact".) Skipping a pair changes the cost, not the forces.
+#[derive(Clone, Copy)]
+struct Skip<'a> {
+    /// `2δ`, δ the largest displacement of any node since the last inner refresh (m).
+    reach: f64,
+    /// Each node's displacement since that refresh (`SelfContact::u_inner`); `None`: test by
+    /// `reach` alone.
+    u: Option<&'a [P]>,
+}
+
+impl<'a> Skip<'a> {
+    /// The same bound by `reach` alone (no relative drifts computed).
+    fn global(&self) -> Skip<'a> {
+        Skip {
+            reach: self.reach,
+            u: None,
+        }
+    }
+
+    /// Displacement of node `i` since the last inner refresh.
+    #[inline]
+    fn u(u: &[P], i: u32) -> Vector {
+        Vector::from_array(u[i as usize])
+    }
+
+    /// Whether clearance `c0` may have been used up by a relative drift whose square the
+    /// closure gives from the displacements (computed only when the global bound does not
+    /// settle it).
+    #[inline]
+    fn may_close(&self, c0: f64, drift2: impl FnOnce(&[P]) -> f64) -> bool {
+        c0 < self.reach
+            && match self.u {
+                Some(u) => c0 < 0.0 || c0 * c0 < drift2(u),
+                None => true,
+            }
+    }
+
+    /// Whether a vertex–triangle candidate must be evaluated: it may be within its gap now,
+    /// or it remembers a side (it was within the gap at its last evaluation).
+    #[inline]
+    fn vt(&self, c: &VtCand, tri: &[u32; 3], c0: f64) -> bool {
+        c.side != 0
+            || self.may_close(c0, |u| {
+                let uv = Self::u(u, c.v);
+                tri.iter()
+                    .map(|&k| (uv - Self::u(u, k)).length_squared())
+                    .fold(0.0, f64::max)
+            })
+    }
+
+    /// Whether an edge–edge candidate (edges `e`, `f`) may be within its gap now.
+    #[inline]
+    fn ee(&self, e: &[u32; 2], f: &[u32; 2], c0: f64) -> bool {
+        self.may_close(c0, |u| {
+            let (ue, uf) = (e.map(|i| Self::u(u, i)), f.map(|i| Self::u(u, i)));
+            let mut m = 0.0f64;
+            for a in ue {
+                for b in uf {
+                    m = m.max((a - b).length_squared());
+                }
+            }
+            m
+        })
+    }
 }
 
 /// The feature of `tri` holding the closest point, from the barycentric pattern.
@@ -2156,14 +2280,14 @@ fn vertex_group(
     edges: &[[u32; 2]],
     law: &[[f64; 3]],
     normals: Option<&[Vector]>,
-    reach: f64,
+    skip: Skip<'_>,
 ) {
     let v = cands[group[0].0 as usize].v;
     let p = x(v);
     cls.clear();
     for &(gi, d0) in group {
         let c = &mut cands[gi as usize];
-        if !may_touch(c, d0, reach) {
+        if !skip.vt(c, &tris[c.t as usize], d0) {
             // Provably beyond the gap, no side to forget: what the exact test would say.
             cls.push(Cls {
                 t: c.t,
@@ -2288,6 +2412,8 @@ struct VtScratch {
     /// Edge ids and tagged node ids ([`NODE_TAG`]) of one vertex's near triangles
     /// ([`VertexRule::InclusionExclusion`]).
     ids: Vec<u32>,
+    /// Vertices of the chunk evaluated at the last narrow phase (`ContactStats::near_vertices`).
+    near: usize,
 }
 
 /// Triangles, their edge ids and the edges: the topology a vertex group reads.
@@ -2382,7 +2508,7 @@ fn vertex_group_ie(
     (tris, tri_edges, edges): MeshRefs<'_>,
     law: &[[f64; 3]],
     normals: Option<&[Vector]>,
-    reach: f64,
+    skip: Skip<'_>,
     (edge_w, node_w): (&[f64], &[f64]),
 ) {
     let v = cands[group[0].0 as usize].v;
@@ -2390,7 +2516,7 @@ fn vertex_group_ie(
     ids.clear();
     for &(gi, d0) in group {
         let c = &mut cands[gi as usize];
-        if !may_touch(c, d0, reach) {
+        if !skip.vt(c, &tris[c.t as usize], d0) {
             // provably beyond the gap, and so are its edges and nodes
             continue;
         }
