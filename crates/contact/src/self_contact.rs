@@ -2162,22 +2162,24 @@ const FAR: PointTriangle = PointTriangle {
 /// last inner refresh (`d₀` the exact distance there, `g` the pair's gap bound) and how far
 /// their nodes have moved since.
 ///
-/// With `u_i` node `i`'s displacement since the refresh, the closest point of a
-/// vertex–triangle pair moves with `Σ λ_c u_c` (`λ` its barycentric weights), so the distance
-/// changes by at most `|u_v − Σ λ_c u_c| ≤ max_c |u_v − u_c|`, and that of an edge–edge pair
-/// by at most `max_{i∈e, j∈f} |u_i − u_j|` (the same argument on both segments). A pair is
+/// With `u_i` node `i`'s displacement since the refresh: the point of a triangle with the
+/// barycentric weights `λ` of one closest point moves by `Σ λ_c u_c` and stays in the
+/// triangle, so (applied from either end) the vertex–triangle distance changes by at most
+/// `|u_v − Σ λ_c u_c| ≤ max_c |u_v − u_c|`, and an edge–edge distance by at most
+/// `max_{i∈e, j∈f} |u_i − u_j|` (the same argument on both segments). A pair is
 /// provably beyond its gap while `c₀` is at least that *relative* drift. The relative drift is
 /// at most `2δ`, `δ` the largest displacement of any node (`reach`), which is the cheap test
 /// tried first and the one whole chunks are skipped by; the pair's own drift is computed only
 /// for a pair that fails it. A vertex's candidates are evaluated together (feature
 /// ownership) unless all are provably beyond their gaps; within an evaluated vertex that
 /// remembers a side (it carried force at its last evaluation, the common case in a fold)
-/// only `reach` marks pairs far, so a fold pays for no drifts. It matters where a region moves far without deforming: there
-/// `δ` is large and the relative drift small. (On the 12×2 clefting test of nasa-b1, where
-/// no pair ever carries force, the inner lists hold ≈ 20 000 candidates, mostly round the
-/// fittings, and the hull moves by metres in the seed: in an instrumented run, 99% of the
-/// per-pair tests that `δ` alone did not settle found the pair beyond its gap by this one;
-/// PERFORMANCE "Self-contact".) Skipping a pair changes the cost, not the forces.
+/// only `reach` marks pairs far, so a fold pays for no drifts. It matters where a region
+/// moves far without deforming: there `δ` is large and the relative drift small. (On the
+/// 12×2 clefting test of nasa-b1 no pair ever carries force, the inner lists are mostly the
+/// sliver rings round the fittings, and the hull moves by metres in the seed: in an
+/// instrumented run, 99% of the per-pair tests that `δ` alone did not settle found the pair
+/// beyond its gap by this one; PERFORMANCE "Self-contact".) Skipping a pair changes the cost,
+/// not the forces.
 #[derive(Clone, Copy)]
 struct Skip<'a> {
     /// `2δ`, δ the largest displacement of any node since the last inner refresh (m).
