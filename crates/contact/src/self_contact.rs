@@ -2,7 +2,9 @@
 //!
 //! Per step ([`SelfContact::compute`]):
 //! 1. *Skin check* (O(n)): the largest displacement of any node since the candidate list was
-//!    built. While it is ≤ `margin`, the list is still complete (Verlet list) and the broad
+//!    built, or the half-diagonal of the box of all nodes' displacements where that is
+//!    smaller (their largest displacement about a common translation, [`Skin`]). While it is
+//!    ≤ `margin`, the list is still complete (Verlet list) and the broad
 //!    phase is skipped — the common case of a relaxation. With edge–edge pairs on, the edges'
 //!    bend weights are refreshed (a bend pass: triangle normals, then one dot product per
 //!    edge) when some node has moved [`BEND_REFRESH`] × its gap since the last pass, and
@@ -168,6 +170,63 @@ type SkinChunk<'a> = (
     (((&'a [P], &'a [P]), &'a [P]), (&'a [P], &'a [f64])),
     &'a mut [P],
 );
+
+/// One skin check's reduction over the nodes: the largest squared displacements since the
+/// list build (`worst`) and since the inner refresh (`inner`), the largest bend drift in
+/// units of `BEND_REFRESH` × each node's gap (`bend`), and the boxes `[min, max]` of the
+/// displacement vectors since the build and since the inner refresh.
+///
+/// A pair's distance changes by at most its nodes' largest displacement relative to each
+/// other ([`Skip`]), and `u_i − u_j = (u_i − c) − (u_j − c)` for any vector `c`. With `c` the
+/// centre of the displacements' box, `|u_i − c|` is at most the box's half-diagonal, so a
+/// list stays complete while the smaller of the largest displacement and that half-diagonal
+/// is within the margin: a part of the film carried along as a whole (the released fitting
+/// and the hull round it in the clefting test's seed) uses up no margin. The test decides
+/// when lists are rebuilt, never which pairs carry force, so the forces are the same bits.
+/// Every operation is a `min`/`max`, associative and commutative: the same result for any
+/// split of the nodes.
+#[derive(Clone, Copy)]
+struct Skin {
+    worst: f64,
+    inner: f64,
+    bend: f64,
+    ref_box: [[f64; 3]; 2],
+    inner_box: [[f64; 3]; 2],
+}
+
+impl Skin {
+    const EMPTY: Skin = Skin {
+        worst: 0.0,
+        inner: 0.0,
+        bend: 0.0,
+        ref_box: [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]],
+        inner_box: [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]],
+    };
+
+    fn join(a: Skin, b: Skin) -> Skin {
+        let bx = |p: [[f64; 3]; 2], q: [[f64; 3]; 2]| {
+            [
+                std::array::from_fn(|k| p[0][k].min(q[0][k])),
+                std::array::from_fn(|k| p[1][k].max(q[1][k])),
+            ]
+        };
+        Skin {
+            worst: a.worst.max(b.worst),
+            inner: a.inner.max(b.inner),
+            bend: a.bend.max(b.bend),
+            ref_box: bx(a.ref_box, b.ref_box),
+            inner_box: bx(a.inner_box, b.inner_box),
+        }
+    }
+
+    /// Squared half-diagonal of a displacement box (0 for no nodes; NaN-free boxes only:
+    /// a non-finite position makes `worst` infinite and is reported before this is used).
+    fn half_diagonal2(b: &[[f64; 3]; 2]) -> f64 {
+        (0..3)
+            .map(|k| (0.5 * (b[1][k] - b[0][k])).max(0.0).powi(2))
+            .sum()
+    }
+}
 
 /// `for_each` over the sequential or the parallel form of the same iterator (same items).
 macro_rules! for_each_split {
@@ -417,7 +476,7 @@ pub struct SelfContact {
     /// (within the chunk) of the pairs closer than `g + 2·inner margin` at the last inner
     /// refresh (`g` the pair's gap), with their clearance then.
     ee_inner: Vec<Vec<(u32, f64)>>,
-    /// Largest displacement of any node since the last inner refresh (m): `δ` above.
+    /// The skin check's drift bound since the last inner refresh (m): `δ` above ([`Skin`]).
     inner_drift: f64,
     /// Positions at the last inner refresh.
     x_inner: Vec<P>,
@@ -916,7 +975,7 @@ impl SelfContact {
         // Each node's displacement since the last inner refresh is kept for the narrow
         // phase's relative drifts ([`Skip`]).
         let skin = |((((xs, x0s), x1s), (xbs, gs)), us): SkinChunk<'_>| {
-            let (mut m, mut mi, mut mb) = (0.0f64, 0.0f64, 0.0f64);
+            let mut acc = Skin::EMPTY;
             for (((((x, x0), x1), xb), g), u) in xs
                 .iter()
                 .zip(x0s)
@@ -925,24 +984,28 @@ impl SelfContact {
                 .zip(gs)
                 .zip(us.iter_mut())
             {
-                let d2 = (x[0] - x0[0]).powi(2) + (x[1] - x0[1]).powi(2) + (x[2] - x0[2]).powi(2);
+                let d = [x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]];
+                let d2 = d[0].powi(2) + d[1].powi(2) + d[2].powi(2);
                 *u = [x[0] - x1[0], x[1] - x1[1], x[2] - x1[2]];
                 let di = u[0].powi(2) + u[1].powi(2) + u[2].powi(2);
                 let db = (x[0] - xb[0]).powi(2) + (x[1] - xb[1]).powi(2) + (x[2] - xb[2]).powi(2);
-                m = if d2.is_finite() {
-                    m.max(d2)
+                acc.worst = if d2.is_finite() {
+                    acc.worst.max(d2)
                 } else {
                     f64::INFINITY
                 };
-                mi = mi.max(di);
-                mb = mb.max(db / (BEND_REFRESH * g).powi(2));
+                acc.inner = acc.inner.max(di);
+                acc.bend = acc.bend.max(db / (BEND_REFRESH * g).powi(2));
+                for k in 0..3 {
+                    acc.ref_box[0][k] = acc.ref_box[0][k].min(d[k]);
+                    acc.ref_box[1][k] = acc.ref_box[1][k].max(d[k]);
+                    acc.inner_box[0][k] = acc.inner_box[0][k].min(u[k]);
+                    acc.inner_box[1][k] = acc.inner_box[1][k].max(u[k]);
+                }
             }
-            (m, mi, mb)
+            acc
         };
-        // f64::max is associative and commutative: the same result for any split.
-        let max3 =
-            |a: (f64, f64, f64), b: (f64, f64, f64)| (a.0.max(b.0), a.1.max(b.1), a.2.max(b.2));
-        let (worst, worst_inner, worst_bend) = if small {
+        let s = if small {
             skin((
                 (
                     ((positions, &self.x_ref), &self.x_inner),
@@ -962,15 +1025,20 @@ impl SelfContact {
                 )
                 .zip(self.u_inner.par_chunks_mut(CHUNK))
                 .map(skin)
-                .reduce(|| (0.0, 0.0, 0.0), max3)
+                .reduce(|| Skin::EMPTY, Skin::join)
         };
-        if !worst.is_finite()
+        let worst_bend = s.bend;
+        if !s.worst.is_finite()
             && let Some(node) = positions
                 .iter()
                 .position(|p| p.iter().any(|x| !x.is_finite()))
         {
             return Err(ContactError::NonFinitePosition { node });
         }
+        // The lists' drift: the largest displacement about the displacements' common part
+        // ([`Skin`]), which bounds every pair's relative drift as the largest one does.
+        let worst = s.worst.min(Skin::half_diagonal2(&s.ref_box));
+        let worst_inner = s.inner.min(Skin::half_diagonal2(&s.inner_box));
         // Bend weights of the edges (edge–edge pairs exist only between bent edges), frozen
         // between bend passes: a pass over all edges when some node has moved BEND_REFRESH ×
         // its gap since the last one (a rule of the motion alone, so the weights, hence the
@@ -2168,7 +2236,8 @@ const FAR: PointTriangle = PointTriangle {
 /// `|u_v − Σ λ_c u_c| ≤ max_c |u_v − u_c|`, and an edge–edge distance by at most
 /// `max_{i∈e, j∈f} |u_i − u_j|` (the same argument on both segments). A pair is
 /// provably beyond its gap while `c₀` is at least that *relative* drift. The relative drift is
-/// at most `2δ`, `δ` the largest displacement of any node (`reach`), which is the cheap test
+/// at most `2δ`, `δ` the skin check's drift bound (the largest displacement of any node, or
+/// about a common translation where that is smaller: [`Skin`]; `reach`), which is the cheap test
 /// tried first and the one whole chunks are skipped by; the pair's own drift is computed only
 /// for a pair that fails it. A vertex's candidates are evaluated together (feature
 /// ownership) unless all are provably beyond their gaps; within an evaluated vertex that
@@ -2182,7 +2251,8 @@ const FAR: PointTriangle = PointTriangle {
 /// not the forces.
 #[derive(Clone, Copy)]
 struct Skip<'a> {
-    /// `2δ`, δ the largest displacement of any node since the last inner refresh (m).
+    /// `2δ`, δ the skin check's bound of the nodes' displacements since the last inner refresh
+    /// about a common translation ([`Skin`]; m).
     reach: f64,
     /// Each node's displacement since that refresh (`SelfContact::u_inner`); `None`: test by
     /// `reach` alone.

@@ -160,3 +160,49 @@ fn film_carried_as_one_body_is_skipped_and_sliding_film_is_evaluated() {
         }
     }
 }
+
+/// The skin check measures the drift about the nodes' common translation ([`SelfContact`]'s
+/// module docs, step 1): sheets carried along together keep the lists of the first step
+/// (and the inner lists) however far they travel, while the same travel as sliding rebuilds
+/// them. The forces are a fresh broad phase's at every step either way (the test above).
+#[test]
+fn film_carried_as_one_body_keeps_its_lists_and_sliding_film_rebuilds_them() {
+    let carried = |x0: &[P], k: usize| -> Vec<P> {
+        let d = STEP * k as f64;
+        x0.iter()
+            .map(|p| [p[0] + 0.8 * d, p[1] + 0.36 * d, p[2] - 0.48 * d])
+            .collect()
+    };
+    let (_, _, n_lower) = sheets();
+    let sliding = |x0: &[P], k: usize| -> Vec<P> {
+        let d = STEP * k as f64;
+        x0.iter()
+            .enumerate()
+            .map(|(i, p)| {
+                if i < n_lower {
+                    *p
+                } else {
+                    [p[0] + d, p[1], p[2]]
+                }
+            })
+            .collect()
+    };
+    let count = |steps: &[(Vec<[u64; 3]>, ContactStats)]| {
+        (
+            steps.iter().filter(|(_, s)| s.list_rebuilt).count(),
+            steps.iter().filter(|(_, s)| s.inner_list_rebuilt).count(),
+        )
+    };
+    // 40 steps of 0.06 gap: 2.4 gaps of travel, almost five margins (0.5 gap, fixed).
+    let (builds, refreshes) = count(&run(false, &carried));
+    assert_eq!(
+        (builds, refreshes),
+        (1, 1),
+        "carried: only the first step builds the lists"
+    );
+    let (builds, refreshes) = count(&run(false, &sliding));
+    assert!(
+        builds >= 2 && refreshes > builds,
+        "sliding: {builds} list builds and {refreshes} inner refreshes; the relative motion must use up the margins"
+    );
+}
