@@ -172,19 +172,19 @@ type SkinChunk<'a> = (
 );
 
 /// One skin check's reduction over the nodes: the largest squared displacements since the
-/// list build (`worst`) and since the inner refresh (`inner`), the largest bend drift in
-/// units of `BEND_REFRESH` × each node's gap (`bend`), and the boxes `[min, max]` of the
+/// list build (`worst`) and since the inner refresh (`inner`), and the largest bend drift in
+/// units of `BEND_REFRESH` × each node's gap (`bend`); and, from a second pass run only where
+/// `worst` or `inner` has used up its margin ([`Skin::boxes`]), the boxes `[min, max]` of the
 /// displacement vectors since the build and since the inner refresh.
 ///
 /// A pair's distance changes by at most its nodes' largest displacement relative to each
 /// other ([`Skip`]), and `u_i − u_j = (u_i − c) − (u_j − c)` for any vector `c`. With `c` the
 /// centre of the displacements' box, `|u_i − c|` is at most the box's half-diagonal, so a
 /// list stays complete while the smaller of the largest displacement and that half-diagonal
-/// is within the margin: a part of the film carried along as a whole (the released fitting
-/// and the hull round it in the clefting test's seed) uses up no margin. The test decides
-/// when lists are rebuilt, never which pairs carry force, so the forces are the same bits.
-/// Every operation is a `min`/`max`, associative and commutative: the same result for any
-/// split of the nodes.
+/// is within the margin: a part of the film carried along as a whole uses up no margin. The
+/// test decides when lists are rebuilt, never which pairs carry force, so the forces are the
+/// same bits. Every operation is a `min`/`max`, associative and commutative: the same result
+/// for any split of the nodes.
 #[derive(Clone, Copy)]
 struct Skin {
     worst: f64,
@@ -219,8 +219,34 @@ impl Skin {
         }
     }
 
-    /// Squared half-diagonal of a displacement box (0 for no nodes; NaN-free boxes only:
-    /// a non-finite position makes `worst` infinite and is reported before this is used).
+    /// The boxes of the displacements `x − x_ref` and `u_inner` (the second pass; only the box
+    /// fields are set). Positions are finite here (checked by the first pass).
+    fn boxes(x: &[P], x_ref: &[P], u_inner: &[P], small: bool) -> Skin {
+        let pass = |((xs, x0s), us): ((&[P], &[P]), &[P])| {
+            let mut acc = Skin::EMPTY;
+            for ((x, x0), u) in xs.iter().zip(x0s).zip(us) {
+                for k in 0..3 {
+                    let d = x[k] - x0[k];
+                    acc.ref_box[0][k] = acc.ref_box[0][k].min(d);
+                    acc.ref_box[1][k] = acc.ref_box[1][k].max(d);
+                    acc.inner_box[0][k] = acc.inner_box[0][k].min(u[k]);
+                    acc.inner_box[1][k] = acc.inner_box[1][k].max(u[k]);
+                }
+            }
+            acc
+        };
+        if small {
+            pass(((x, x_ref), u_inner))
+        } else {
+            x.par_chunks(CHUNK)
+                .zip(x_ref.par_chunks(CHUNK))
+                .zip(u_inner.par_chunks(CHUNK))
+                .map(pass)
+                .reduce(|| Skin::EMPTY, Skin::join)
+        }
+    }
+
+    /// Squared half-diagonal of a displacement box (0 for no nodes).
     fn half_diagonal2(b: &[[f64; 3]; 2]) -> f64 {
         (0..3)
             .map(|k| (0.5 * (b[1][k] - b[0][k])).max(0.0).powi(2))
@@ -996,12 +1022,6 @@ impl SelfContact {
                 };
                 acc.inner = acc.inner.max(di);
                 acc.bend = acc.bend.max(db / (BEND_REFRESH * g).powi(2));
-                for k in 0..3 {
-                    acc.ref_box[0][k] = acc.ref_box[0][k].min(d[k]);
-                    acc.ref_box[1][k] = acc.ref_box[1][k].max(d[k]);
-                    acc.inner_box[0][k] = acc.inner_box[0][k].min(u[k]);
-                    acc.inner_box[1][k] = acc.inner_box[1][k].max(u[k]);
-                }
             }
             acc
         };
@@ -1035,10 +1055,18 @@ impl SelfContact {
         {
             return Err(ContactError::NonFinitePosition { node });
         }
-        // The lists' drift: the largest displacement about the displacements' common part
-        // ([`Skin`]), which bounds every pair's relative drift as the largest one does.
-        let worst = s.worst.min(Skin::half_diagonal2(&s.ref_box));
-        let worst_inner = s.inner.min(Skin::half_diagonal2(&s.inner_box));
+        // Where the largest displacement has used up a margin, the drift about the
+        // displacements' common part ([`Skin`]), which bounds every pair's relative drift as
+        // the largest one does, may not have: a second pass over the nodes then gives it.
+        let (mut worst, mut worst_inner) = (s.worst, s.inner);
+        let inner_m = self.inner_margin();
+        if (self.list_valid && worst > margin * margin)
+            || (self.inner_valid && worst_inner > inner_m * inner_m)
+        {
+            let b = Skin::boxes(positions, &self.x_ref, &self.u_inner, small);
+            worst = worst.min(Skin::half_diagonal2(&b.ref_box));
+            worst_inner = worst_inner.min(Skin::half_diagonal2(&b.inner_box));
+        }
         // Bend weights of the edges (edge–edge pairs exist only between bent edges), frozen
         // between bend passes: a pass over all edges when some node has moved BEND_REFRESH ×
         // its gap since the last one (a rule of the motion alone, so the weights, hence the
