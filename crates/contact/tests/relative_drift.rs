@@ -96,31 +96,33 @@ fn same_bits(a: &[(Vec<[u64; 3]>, ContactStats)], b: &[(Vec<[u64; 3]>, ContactSt
     }
 }
 
+/// Both sheets carried along together, down and sideways: positions at step `k`.
+fn carried(x0: &[P], k: usize) -> Vec<P> {
+    let d = STEP * k as f64;
+    x0.iter()
+        .map(|p| [p[0] + 0.8 * d, p[1] + 0.36 * d, p[2] - 0.48 * d])
+        .collect()
+}
+
+/// The upper sheet sliding over the lower one, which stays: positions at step `k`.
+fn sliding(x0: &[P], k: usize) -> Vec<P> {
+    let n_lower = sheets().2;
+    let d = STEP * k as f64;
+    x0.iter()
+        .enumerate()
+        .map(|(i, p)| {
+            if i < n_lower {
+                *p
+            } else {
+                [p[0] + d, p[1], p[2]]
+            }
+        })
+        .collect()
+}
+
 #[test]
 fn film_carried_as_one_body_is_skipped_and_sliding_film_is_evaluated() {
-    let (x0, _, n_lower) = sheets();
-    let n = x0.len();
-    // Both sheets carried along together, down and sideways.
-    let carried = |x0: &[P], k: usize| -> Vec<P> {
-        let d = STEP * k as f64;
-        x0.iter()
-            .map(|p| [p[0] + 0.8 * d, p[1] + 0.36 * d, p[2] - 0.48 * d])
-            .collect()
-    };
-    // The upper sheet sliding over the lower one, which stays.
-    let sliding = |x0: &[P], k: usize| -> Vec<P> {
-        let d = STEP * k as f64;
-        x0.iter()
-            .enumerate()
-            .map(|(i, p)| {
-                if i < n_lower {
-                    *p
-                } else {
-                    [p[0] + d, p[1], p[2]]
-                }
-            })
-            .collect()
-    };
+    let n = sheets().0.len();
     for (name, at) in [
         ("carried", &carried as &dyn Fn(&[P], usize) -> Vec<P>),
         ("sliding", &sliding),
@@ -167,26 +169,6 @@ fn film_carried_as_one_body_is_skipped_and_sliding_film_is_evaluated() {
 /// them. The forces are a fresh broad phase's at every step either way (the test above).
 #[test]
 fn film_carried_as_one_body_keeps_its_lists_and_sliding_film_rebuilds_them() {
-    let carried = |x0: &[P], k: usize| -> Vec<P> {
-        let d = STEP * k as f64;
-        x0.iter()
-            .map(|p| [p[0] + 0.8 * d, p[1] + 0.36 * d, p[2] - 0.48 * d])
-            .collect()
-    };
-    let (_, _, n_lower) = sheets();
-    let sliding = |x0: &[P], k: usize| -> Vec<P> {
-        let d = STEP * k as f64;
-        x0.iter()
-            .enumerate()
-            .map(|(i, p)| {
-                if i < n_lower {
-                    *p
-                } else {
-                    [p[0] + d, p[1], p[2]]
-                }
-            })
-            .collect()
-    };
     let count = |steps: &[(Vec<[u64; 3]>, ContactStats)]| {
         (
             steps.iter().filter(|(_, s)| s.list_rebuilt).count(),
