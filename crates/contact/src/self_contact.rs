@@ -3,7 +3,7 @@
 //! Per step ([`SelfContact::compute`]):
 //! 1. *Skin check* (O(n)): the largest displacement of any node since the candidate list was
 //!    built, or the half-diagonal of the box of all nodes' displacements where that is
-//!    smaller (their largest displacement about a common translation, [`Skin`]). While it is
+//!    smaller (their largest displacement about a common translation, [`DriftBoxes`]). While it is
 //!    ≤ `margin`, the list is still complete (Verlet list) and the broad
 //!    phase is skipped — the common case of a relaxation. With edge–edge pairs on, the edges'
 //!    bend weights are refreshed (a bend pass: triangle normals, then one dot product per
@@ -171,11 +171,9 @@ type SkinChunk<'a> = (
     &'a mut [P],
 );
 
-/// One skin check's reduction over the nodes: the largest squared displacements since the
-/// list build (`worst`) and since the inner refresh (`inner`), and the largest bend drift in
-/// units of `BEND_REFRESH` × each node's gap (`bend`); and, from a second pass run only where
-/// `worst` or `inner` has used up its margin ([`Skin::boxes`]), the boxes `[min, max]` of the
-/// displacement vectors since the build and since the inner refresh.
+/// The boxes `[min, max]` of the nodes' displacements since the list build (`list`) and since
+/// the inner refresh (`inner`): the skin check's second pass, run only where the largest
+/// displacement has used up a margin.
 ///
 /// A pair's distance changes by at most its nodes' largest displacement relative to each
 /// other ([`Skip`]), and `u_i − u_j = (u_i − c) − (u_j − c)` for any vector `c`. With `c` the
@@ -186,51 +184,42 @@ type SkinChunk<'a> = (
 /// same bits. Every operation is a `min`/`max`, associative and commutative: the same result
 /// for any split of the nodes.
 #[derive(Clone, Copy)]
-struct Skin {
-    worst: f64,
-    inner: f64,
-    bend: f64,
-    ref_box: [[f64; 3]; 2],
-    inner_box: [[f64; 3]; 2],
+struct DriftBoxes {
+    list: [[f64; 3]; 2],
+    inner: [[f64; 3]; 2],
 }
 
-impl Skin {
-    const EMPTY: Skin = Skin {
-        worst: 0.0,
-        inner: 0.0,
-        bend: 0.0,
-        ref_box: [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]],
-        inner_box: [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]],
+impl DriftBoxes {
+    const EMPTY: DriftBoxes = DriftBoxes {
+        list: [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]],
+        inner: [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]],
     };
 
-    fn join(a: Skin, b: Skin) -> Skin {
+    fn join(a: DriftBoxes, b: DriftBoxes) -> DriftBoxes {
         let bx = |p: [[f64; 3]; 2], q: [[f64; 3]; 2]| {
             [
                 std::array::from_fn(|k| p[0][k].min(q[0][k])),
                 std::array::from_fn(|k| p[1][k].max(q[1][k])),
             ]
         };
-        Skin {
-            worst: a.worst.max(b.worst),
-            inner: a.inner.max(b.inner),
-            bend: a.bend.max(b.bend),
-            ref_box: bx(a.ref_box, b.ref_box),
-            inner_box: bx(a.inner_box, b.inner_box),
+        DriftBoxes {
+            list: bx(a.list, b.list),
+            inner: bx(a.inner, b.inner),
         }
     }
 
-    /// The boxes of the displacements `x − x_ref` and `u_inner` (the second pass; only the box
-    /// fields are set). Positions are finite here (checked by the first pass).
-    fn boxes(x: &[P], x_ref: &[P], u_inner: &[P], small: bool) -> Skin {
+    /// The boxes of `x − x_ref` and `u_inner`. Positions are finite here (checked by the
+    /// skin check's first pass: `min`/`max` would pass over a NaN).
+    fn of(x: &[P], x_ref: &[P], u_inner: &[P], small: bool) -> DriftBoxes {
         let pass = |((xs, x0s), us): ((&[P], &[P]), &[P])| {
-            let mut acc = Skin::EMPTY;
+            let mut acc = Self::EMPTY;
             for ((x, x0), u) in xs.iter().zip(x0s).zip(us) {
                 for k in 0..3 {
                     let d = x[k] - x0[k];
-                    acc.ref_box[0][k] = acc.ref_box[0][k].min(d);
-                    acc.ref_box[1][k] = acc.ref_box[1][k].max(d);
-                    acc.inner_box[0][k] = acc.inner_box[0][k].min(u[k]);
-                    acc.inner_box[1][k] = acc.inner_box[1][k].max(u[k]);
+                    acc.list[0][k] = acc.list[0][k].min(d);
+                    acc.list[1][k] = acc.list[1][k].max(d);
+                    acc.inner[0][k] = acc.inner[0][k].min(u[k]);
+                    acc.inner[1][k] = acc.inner[1][k].max(u[k]);
                 }
             }
             acc
@@ -242,7 +231,7 @@ impl Skin {
                 .zip(x_ref.par_chunks(CHUNK))
                 .zip(u_inner.par_chunks(CHUNK))
                 .map(pass)
-                .reduce(|| Skin::EMPTY, Skin::join)
+                .reduce(|| Self::EMPTY, Self::join)
         }
     }
 
@@ -502,7 +491,7 @@ pub struct SelfContact {
     /// (within the chunk) of the pairs closer than `g + 2·inner margin` at the last inner
     /// refresh (`g` the pair's gap), with their clearance then.
     ee_inner: Vec<Vec<(u32, f64)>>,
-    /// The skin check's drift bound since the last inner refresh (m): `δ` above ([`Skin`]).
+    /// The skin check's drift bound since the last inner refresh (m): `δ` above ([`DriftBoxes`]).
     inner_drift: f64,
     /// Positions at the last inner refresh.
     x_inner: Vec<P>,
@@ -1001,7 +990,7 @@ impl SelfContact {
         // Each node's displacement since the last inner refresh is kept for the narrow
         // phase's relative drifts ([`Skip`]).
         let skin = |((((xs, x0s), x1s), (xbs, gs)), us): SkinChunk<'_>| {
-            let mut acc = Skin::EMPTY;
+            let (mut m, mut mi, mut mb) = (0.0f64, 0.0f64, 0.0f64);
             for (((((x, x0), x1), xb), g), u) in xs
                 .iter()
                 .zip(x0s)
@@ -1010,22 +999,24 @@ impl SelfContact {
                 .zip(gs)
                 .zip(us.iter_mut())
             {
-                let d = [x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]];
-                let d2 = d[0].powi(2) + d[1].powi(2) + d[2].powi(2);
+                let d2 = (x[0] - x0[0]).powi(2) + (x[1] - x0[1]).powi(2) + (x[2] - x0[2]).powi(2);
                 *u = [x[0] - x1[0], x[1] - x1[1], x[2] - x1[2]];
                 let di = u[0].powi(2) + u[1].powi(2) + u[2].powi(2);
                 let db = (x[0] - xb[0]).powi(2) + (x[1] - xb[1]).powi(2) + (x[2] - xb[2]).powi(2);
-                acc.worst = if d2.is_finite() {
-                    acc.worst.max(d2)
+                m = if d2.is_finite() {
+                    m.max(d2)
                 } else {
                     f64::INFINITY
                 };
-                acc.inner = acc.inner.max(di);
-                acc.bend = acc.bend.max(db / (BEND_REFRESH * g).powi(2));
+                mi = mi.max(di);
+                mb = mb.max(db / (BEND_REFRESH * g).powi(2));
             }
-            acc
+            (m, mi, mb)
         };
-        let s = if small {
+        // f64::max is associative and commutative: the same result for any split.
+        let max3 =
+            |a: (f64, f64, f64), b: (f64, f64, f64)| (a.0.max(b.0), a.1.max(b.1), a.2.max(b.2));
+        let (mut worst, mut worst_inner, worst_bend) = if small {
             skin((
                 (
                     ((positions, &self.x_ref), &self.x_inner),
@@ -1045,10 +1036,9 @@ impl SelfContact {
                 )
                 .zip(self.u_inner.par_chunks_mut(CHUNK))
                 .map(skin)
-                .reduce(|| Skin::EMPTY, Skin::join)
+                .reduce(|| (0.0, 0.0, 0.0), max3)
         };
-        let worst_bend = s.bend;
-        if !s.worst.is_finite()
+        if !worst.is_finite()
             && let Some(node) = positions
                 .iter()
                 .position(|p| p.iter().any(|x| !x.is_finite()))
@@ -1056,16 +1046,15 @@ impl SelfContact {
             return Err(ContactError::NonFinitePosition { node });
         }
         // Where the largest displacement has used up a margin, the drift about the
-        // displacements' common part ([`Skin`]), which bounds every pair's relative drift as
+        // displacements' common part ([`DriftBoxes`]), which bounds every pair's relative drift as
         // the largest one does, may not have: a second pass over the nodes then gives it.
-        let (mut worst, mut worst_inner) = (s.worst, s.inner);
         let inner_m = self.inner_margin();
         if (self.list_valid && worst > margin * margin)
             || (self.inner_valid && worst_inner > inner_m * inner_m)
         {
-            let b = Skin::boxes(positions, &self.x_ref, &self.u_inner, small);
-            worst = worst.min(Skin::half_diagonal2(&b.ref_box));
-            worst_inner = worst_inner.min(Skin::half_diagonal2(&b.inner_box));
+            let b = DriftBoxes::of(positions, &self.x_ref, &self.u_inner, small);
+            worst = worst.min(DriftBoxes::half_diagonal2(&b.list));
+            worst_inner = worst_inner.min(DriftBoxes::half_diagonal2(&b.inner));
         }
         // Bend weights of the edges (edge–edge pairs exist only between bent edges), frozen
         // between bend passes: a pass over all edges when some node has moved BEND_REFRESH ×
@@ -2265,7 +2254,7 @@ const FAR: PointTriangle = PointTriangle {
 /// `max_{i∈e, j∈f} |u_i − u_j|` (the same argument on both segments). A pair is
 /// provably beyond its gap while `c₀` is at least that *relative* drift. The relative drift is
 /// at most `2δ`, `δ` the skin check's drift bound (the largest displacement of any node, or
-/// about a common translation where that is smaller: [`Skin`]; `reach`), which is the cheap test
+/// about a common translation where that is smaller: [`DriftBoxes`]; `reach`), which is the cheap test
 /// tried first and the one whole chunks are skipped by; the pair's own drift is computed only
 /// for a pair that fails it. A vertex's candidates are evaluated together (feature
 /// ownership) unless all are provably beyond their gaps; within an evaluated vertex that
@@ -2280,7 +2269,7 @@ const FAR: PointTriangle = PointTriangle {
 #[derive(Clone, Copy)]
 struct Skip<'a> {
     /// `2δ`, δ the skin check's bound of the nodes' displacements since the last inner refresh
-    /// about a common translation ([`Skin`]; m).
+    /// about a common translation ([`DriftBoxes`]; m).
     reach: f64,
     /// Each node's displacement since that refresh (`SelfContact::u_inner`); `None`: test by
     /// `reach` alone.
