@@ -242,6 +242,7 @@ fn cleft_test<'py>(
         .map(|&(i, a, b)| [i as f64, a, b])
         .collect();
     r.set_item("energy_history", matrix(py, flatten(&h), 3))?;
+    r.set_item("energy_steps", f.energy_steps)?;
     r.set_item("files", o.files)?;
     r.set_item("progress_calls", obs.calls)?;
     Ok(r)

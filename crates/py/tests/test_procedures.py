@@ -360,6 +360,11 @@ def test_cleft_test_volumes_and_cf6_from_the_arrays(test48_cleft):
     assert np.all(np.abs(r.dtheta) <= np.pi)
     assert len(r.tendon_forces) == len(r.symmetric_tendon_forces) == 48
     assert r.energy_history.shape[1] == 3 and np.all(np.diff(r.energy_history[:, 0]) >= 0)
+    # one entry per clefting step (the summary's steps less the symmetric start), in order
+    clefting = [st["name"] for st in s["steps"] if not st["name"].startswith("symmetric")]
+    assert [name for name, _ in r.energy_steps] == clefting
+    firsts = [first for _, first in r.energy_steps]
+    assert firsts[0] == 0 and firsts == sorted(firsts) and firsts[-1] < len(r.energy_history)
     assert r.to_dict()["design"] == "test-48"
 
 

@@ -1,7 +1,8 @@
 //! PNG figures of a clefting test: unwrapped θ–z maps (θ and z of each material point in the
 //! symmetric state, so the surface is unrolled the same way for every run) of the meridional
 //! and hoop true stress, of the film strain energy density and of `Δr` at the end, the tendon
-//! forces along the cleft seam and the seam opposite it, and the energy history of the test.
+//! forces along the cleft seam and the seam opposite it, and the energy history of the test
+//! (strain energy against iteration, one line per step from the symmetric state on).
 
 use std::path::{Path, PathBuf};
 
@@ -173,21 +174,83 @@ pub fn write_figures(t: &CleftTest, dir: &Path) -> Result<Vec<PathBuf>> {
     .map_err(out)?;
     paths.push(path);
 
-    let it: Vec<f64> = f.energy_history.iter().map(|r| r.0 as f64).collect();
-    let strain: Vec<f64> = f.energy_history.iter().map(|r| r.1).collect();
+    let steps = step_series(
+        &f.energy_history,
+        &f.energy_steps,
+        (0.0, t.summary.strain_energy_sym_j),
+    );
+    let series: Vec<Series<'_>> = steps
+        .iter()
+        .map(|(label, x, y)| Series { label, x, y })
+        .collect();
     let path = dir.join("energy_history.png");
     LinePlot {
         title: "Strain energy through the test",
-        x_label: "iteration",
+        x_label: "iteration (seed and release steps)",
         y_label: "strain energy (J)",
-        series: &[Series {
-            label: "strain",
-            x: &it,
-            y: &strain,
-        }],
+        series: &series,
     }
     .write_png(&path)
     .map_err(out)?;
     paths.push(path);
     Ok(paths)
+}
+
+/// The energy history split into one series per step (label, iterations, strain energies),
+/// each starting where the one before ended (a step starts from the state the previous one
+/// ended in), the first at `start` (the symmetric state, iteration 0). Steps that took no
+/// iteration (a release sub-step that found the shape already settled: its one frame is the
+/// state it started from) are left out.
+fn step_series(
+    rows: &[(u64, f64, f64)],
+    steps: &[(String, usize)],
+    start: (f64, f64),
+) -> Vec<(String, Vec<f64>, Vec<f64>)> {
+    let mut out = Vec::new();
+    let mut last = start;
+    for (k, (name, first)) in steps.iter().enumerate() {
+        let end = steps.get(k + 1).map_or(rows.len(), |s| s.1).min(rows.len());
+        let own = &rows[(*first).min(end)..end];
+        if own.iter().all(|r| r.0 as f64 <= last.0) {
+            continue;
+        }
+        let (mut x, mut y) = (vec![last.0], vec![last.1]);
+        for r in own {
+            x.push(r.0 as f64);
+            y.push(r.1);
+        }
+        last = (own[own.len() - 1].0 as f64, own[own.len() - 1].1);
+        out.push((name.clone(), x, y));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::step_series;
+
+    #[test]
+    fn the_energy_history_is_split_by_step_and_each_step_starts_where_the_last_ended() {
+        // The last step took no iteration: its one frame is where "release 1" ended.
+        let rows = [
+            (10, 5.0, 0.0),
+            (20, 6.0, 0.0),
+            (25, 4.0, 0.0),
+            (40, 3.0, 0.0),
+            (40, 3.0, 0.0),
+        ];
+        let steps = [
+            ("seed".to_string(), 0),
+            ("release 1".to_string(), 2),
+            ("release 2".to_string(), 4),
+        ];
+        let s = step_series(&rows, &steps, (0.0, 1.0));
+        assert_eq!(s.len(), 2, "the step without an iteration is left out");
+        assert_eq!(s[0].0, "seed");
+        assert_eq!(s[0].1, [0.0, 10.0, 20.0]);
+        assert_eq!(s[0].2, [1.0, 5.0, 6.0]);
+        assert_eq!(s[1].0, "release 1");
+        assert_eq!(s[1].1, [20.0, 25.0, 40.0]);
+        assert_eq!(s[1].2, [6.0, 4.0, 3.0]);
+    }
 }

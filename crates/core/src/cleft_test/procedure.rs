@@ -333,6 +333,9 @@ pub struct CleftFields {
     pub away_seam: usize,
     /// Strain energy and iteration after every frame of the test (for the energy history).
     pub energy_history: Vec<(u64, f64, f64)>,
+    /// Each step of the test (seed, release sub-steps, follow-up) in order: its name and the
+    /// index in `energy_history` of its first frame, so the figure can tell the steps apart.
+    pub energy_steps: Vec<(String, usize)>,
 }
 
 /// A finished clefting test.
@@ -679,6 +682,7 @@ pub fn cleft_from_symmetric(
     let mut history = EnergyHistory {
         inner: observer,
         rows: Vec::new(),
+        steps: Vec::new(),
         offset: 0,
         last: 0,
     };
@@ -918,6 +922,7 @@ pub fn cleft_from_symmetric(
         cleft_seam,
         away_seam,
         energy_history: history.rows,
+        energy_steps: history.steps,
     };
     Ok(CleftTest {
         balloon,
@@ -932,6 +937,8 @@ pub fn cleft_from_symmetric(
 struct EnergyHistory<'a> {
     inner: &'a mut dyn Observer,
     rows: Vec<(u64, f64, f64)>,
+    /// Each step's name and the index of its first row in `rows`.
+    steps: Vec<(String, usize)>,
     offset: u64,
     last: u64,
 }
@@ -940,6 +947,7 @@ impl Observer for EnergyHistory<'_> {
     fn on_step_start(&mut self, info: &crate::observer::StepInfo<'_>) {
         self.offset += self.last;
         self.last = 0;
+        self.steps.push((info.name.to_string(), self.rows.len()));
         self.inner.on_step_start(info);
     }
     fn on_frame(&mut self, frame: &crate::observer::Frame<'_>) {

@@ -24,7 +24,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
@@ -286,7 +286,9 @@ class CleftTestResult:
     ``symmetric_stress_true`` (m, 2) true ``(σ_meridional, σ_hoop)`` Pa; ``tendon_forces`` and
     ``symmetric_tendon_forces``: per seam, bottom to top, N; ``cleft_seam``, ``away_seam``: the
     seam nearest the cleft and the one opposite; ``energy_history`` (k, 3): iteration, strain
-    energy (J), kinetic energy (J) at every frame of the test.
+    energy (J), kinetic energy (J) at every frame of the test; ``energy_steps``: each step of the
+    test in order (seed, release sub-steps, follow-up) as ``(name, first row)``, the index in
+    ``energy_history`` of the step's first frame.
     """
 
     summary: Dict[str, Any]
@@ -314,6 +316,7 @@ class CleftTestResult:
     out: Optional[Path] = None
     files: List[Path] = field(default_factory=list)
     progress_calls: int = 0
+    energy_steps: List[Tuple[str, int]] = field(default_factory=list)
 
     def to_dict(self) -> Dict[str, Any]:
         """The summary (a copy), e.g. one row of a sweep's table."""
