@@ -186,7 +186,7 @@ pub fn write_figures(t: &CleftTest, dir: &Path) -> Result<Vec<PathBuf>> {
     let path = dir.join("energy_history.png");
     LinePlot {
         title: "Strain energy through the test",
-        x_label: "iteration (seed and release steps)",
+        x_label: "iteration, from the symmetric state",
         y_label: "strain energy (J)",
         series: &series,
     }
