@@ -206,7 +206,7 @@ fn cleft_test<'py>(
             )
         })?;
     let mut obs = PyProgress::new(progress);
-    let run = py.detach(|| run_detached(&d, &cfg, out.as_deref(), &mut obs));
+    let run = obs.detach_watching(py, |obs| run_detached(&d, &cfg, out.as_deref(), obs));
     if let Some(e) = obs.take_error() {
         return Err(e);
     }

@@ -1,6 +1,6 @@
 //! The Python side of a run while the solver steps with the GIL released: a core [`Observer`]
-//! that re-attaches to the interpreter now and then to call the user's progress callback and to
-//! let Python handle pending signals (Ctrl-C).
+//! that re-attaches to the interpreter now and then to call the user's progress callback, and
+//! a watching thread that lets Python handle pending signals (Ctrl-C).
 //!
 //! When it attaches: at every `on_progress` call of the solver (explicit: every ~1% of a step;
 //! quasi-static: every 200 relaxation iterations), at every step start and end. Attaching costs
@@ -8,16 +8,33 @@
 //! 1%. Frames are not attached for (they come at the step's frame rate and carry nothing the
 //! callback's dict lacks); the last frame's time and energies are remembered for the dict.
 //!
-//! Stopping: if the callback raises, or `py.check_signals()` raises (KeyboardInterrupt from
-//! Ctrl-C, or any exception of a Python signal handler), the exception is kept and
-//! `should_stop` returns true; the solver ends the step with `CoreError::Interrupted` after
-//! calling `on_step_end` (so recorders finalise their files as incomplete), and the binding
-//! re-raises the kept exception once the run has returned ([`PyProgress::take_error`]).
+//! Where it runs: the solver steps on a thread of the rayon pool (`Simulation::run_step` moves
+//! its loop there), so the observer is called from that thread, and so is the callback.
+//! Python runs signal handlers on its main thread only (`PyErr_CheckSignals` does nothing
+//! elsewhere), so [`PyProgress::detach_watching`] starts the run on a thread of its own and
+//! keeps the calling thread, with the GIL released, checking signals every
+//! [`SIGNAL_POLL`].
+//!
+//! Stopping: if the callback raises, or the watching thread's `py.check_signals()` raises
+//! (KeyboardInterrupt from Ctrl-C, or any exception of a Python signal handler), the exception
+//! is kept and `should_stop` returns true; the solver ends the step with
+//! `CoreError::Interrupted` after calling `on_step_end` (so recorders finalise their files as
+//! incomplete), and the binding re-raises the kept exception once the run has returned
+//! ([`PyProgress::take_error`]).
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
 
 use cleft_core::observer::{Frame, Observer, StepInfo};
 use cleft_core::solver::StepReport;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+
+/// How often the watching thread checks Python's signals while a run goes: a Ctrl-C stops the
+/// run within about this much (plus the ≤ 200 iterations to the solver's next progress call).
+/// Each check attaches to the interpreter for a few µs.
+pub const SIGNAL_POLL: Duration = Duration::from_millis(20);
 
 /// What the callback's dict is built from (plain data, so the adapter is `Send`).
 #[derive(Clone, Debug, Default)]
@@ -41,6 +58,8 @@ pub struct PyProgress {
     callback: Option<Py<PyAny>>,
     status: Status,
     error: Option<PyErr>,
+    /// Set by the watching thread when a signal handler raised.
+    interrupted: Arc<AtomicBool>,
     /// Calls made to the callback (for the result object).
     pub calls: u64,
 }
@@ -52,8 +71,50 @@ impl PyProgress {
             callback,
             status: Status::default(),
             error: None,
+            interrupted: Arc::new(AtomicBool::new(false)),
             calls: 0,
         }
+    }
+
+    /// Run `f` (a run that steps the solver with this observer) with the GIL released, on a
+    /// thread of its own, while the calling thread checks Python's signals every
+    /// [`SIGNAL_POLL`]; a signal handler's exception (KeyboardInterrupt) stops the run and is
+    /// kept for [`PyProgress::take_error`] unless the callback raised first. Call it from the
+    /// thread that should see the signals: Python's main thread, where handlers run.
+    pub fn detach_watching<T: Send>(
+        &mut self,
+        py: Python<'_>,
+        f: impl FnOnce(&mut PyProgress) -> T + Send,
+    ) -> T {
+        let flag = Arc::clone(&self.interrupted);
+        let (out, signal) = py.detach(|| {
+            let watcher = std::thread::current();
+            std::thread::scope(|s| {
+                let run = s.spawn(|| {
+                    let out = f(self);
+                    watcher.unpark();
+                    out
+                });
+                let mut signal = None;
+                while !run.is_finished() {
+                    std::thread::park_timeout(SIGNAL_POLL);
+                    if signal.is_none()
+                        && let Err(e) = Python::attach(|py| py.check_signals())
+                    {
+                        flag.store(true, Ordering::SeqCst);
+                        signal = Some(e);
+                    }
+                }
+                let out = run
+                    .join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+                (out, signal)
+            })
+        });
+        if self.error.is_none() {
+            self.error = signal;
+        }
+        out
     }
 
     /// The exception that stopped the run (callback error or KeyboardInterrupt), if any.
@@ -61,7 +122,7 @@ impl PyProgress {
         self.error.take()
     }
 
-    /// Attach, call the callback with the current status, check signals. Keeps the first error.
+    /// Attach and call the callback with the current status. Keeps the first error.
     fn poll(&mut self, event: &'static str) {
         if self.error.is_some() {
             return;
@@ -86,7 +147,6 @@ impl PyProgress {
                 cb.call1(py, (d,))?;
                 called = true;
             }
-            py.check_signals()?;
             Ok(called)
         });
         match result {
@@ -148,6 +208,6 @@ impl Observer for PyProgress {
     }
 
     fn should_stop(&mut self) -> bool {
-        self.error.is_some()
+        self.error.is_some() || self.interrupted.load(Ordering::SeqCst)
     }
 }

@@ -216,7 +216,7 @@ fn shear<'py>(
         },
     };
     let mut obs = PyProgress::new(progress);
-    let run = py.detach(|| run_detached(&cfg, case, out.as_deref(), &mut obs));
+    let run = obs.detach_watching(py, |obs| run_detached(&cfg, case, out.as_deref(), obs));
     if let Some(e) = obs.take_error() {
         // the callback raised, or Ctrl-C (KeyboardInterrupt): the solver stopped and the files
         // were finalised as incomplete; raise that exception, not the core's Interrupted
