@@ -64,8 +64,9 @@ impl std::fmt::Debug for Frame<'_> {
     }
 }
 
-/// Called by the solver while it runs. Every method has a do-nothing default.
-pub trait Observer {
+/// Called by the solver while it runs. Every method has a do-nothing default. `Send`, because
+/// a step runs on a thread of the rayon pool ([`crate::Simulation::run_step`]).
+pub trait Observer: Send {
     /// A step starts.
     fn on_step_start(&mut self, _info: &StepInfo<'_>) {}
     /// A frame (at the step's frame interval, and at the end of the step).

@@ -68,7 +68,7 @@ pub struct RecordObserver {
     contact_force: Vec<[f64; 3]>,
     error: Option<String>,
     step_name: String,
-    stop: Option<Box<dyn FnMut() -> bool>>,
+    stop: Option<Box<dyn FnMut() -> bool + Send>>,
 }
 
 impl std::fmt::Debug for RecordObserver {
@@ -135,7 +135,7 @@ impl RecordObserver {
     }
 
     /// Also poll this function in `should_stop` (e.g. a Ctrl-C flag).
-    pub fn with_stop(mut self, f: impl FnMut() -> bool + 'static) -> Self {
+    pub fn with_stop(mut self, f: impl FnMut() -> bool + Send + 'static) -> Self {
         self.stop = Some(Box::new(f));
         self
     }

@@ -311,7 +311,20 @@ impl Simulation {
     /// Run one step; see [`Step`]. A quasi-static step that misses its tolerance returns
     /// [`crate::CoreError::NotConverged`] (the state stays where the relaxation stopped); an
     /// interrupted one returns [`crate::CoreError::Interrupted`].
+    ///
+    /// The step's loop runs on a thread of the current rayon pool (`rayon::scope`; in place
+    /// when the caller already is one, e.g. inside `ThreadPool::install`). Called from any
+    /// other thread, each of an iteration's parallel passes would be handed to the pool and
+    /// waited for (a wake-up and a sleep per pass, and rayon's injector queue allocates a
+    /// block every 63 passes); from a pool thread the passes are split on that thread's own
+    /// deque, which it works on too, and after the first iterations have sized the
+    /// workspace the loop does not allocate (`tests/step_allocations.rs`). The bits are the
+    /// same either way: the passes' chunks and reduction order do not depend on the thread.
     pub fn run_step(&mut self, step: &Step, observer: &mut dyn Observer) -> Result<StepReport> {
+        rayon::scope(|_| self.run_step_here(step, observer))
+    }
+
+    fn run_step_here(&mut self, step: &Step, observer: &mut dyn Observer) -> Result<StepReport> {
         self.constraints.validate(&self.model)?;
         if step.begin_increment {
             self.state.begin_increment(&self.model);
