@@ -50,6 +50,35 @@ struct AllocationWindows {
     windows: Vec<(usize, u64, u64)>,
 }
 
+impl AllocationWindows {
+    fn new() -> Self {
+        AllocationWindows {
+            step: 0,
+            last: None,
+            windows: Vec::with_capacity(100_000),
+        }
+    }
+
+    /// The allocations of each window of step `step` (from 1) but its first, which sizes the
+    /// step's buffers, and how many of them allocate; printed with `label`.
+    fn after_first(&self, step: usize, label: &str) -> (Vec<u64>, usize) {
+        let w: Vec<u64> = self
+            .windows
+            .iter()
+            .filter(|w| w.0 == step)
+            .skip(1)
+            .map(|w| w.2)
+            .collect();
+        let allocating = w.iter().filter(|&&n| n > 0).count();
+        println!(
+            "{label}: {} windows after the first, {allocating} allocating, {} allocations",
+            w.len(),
+            w.iter().sum::<u64>()
+        );
+        (w, allocating)
+    }
+}
+
 impl Observer for AllocationWindows {
     fn on_step_start(&mut self, _info: &StepInfo<'_>) {
         self.step += 1;
@@ -76,32 +105,12 @@ fn step_loops_allocate_only_when_a_buffer_outgrows_its_capacity() {
     ))
     .unwrap();
     let cfg = CleftTestConfig::for_design(&d, Resolution::new(16, 2).unwrap());
-    let mut obs = AllocationWindows {
-        step: 0,
-        last: None,
-        windows: Vec::with_capacity(100_000),
-    };
+    let mut obs = AllocationWindows::new();
     let t = cleft_test(&d, &cfg, &mut obs).unwrap();
     let mut checked = 0;
     for (i, s) in t.summary.steps.iter().enumerate() {
-        // the first window of a step sizes its buffers: skip it
-        let w: Vec<u64> = obs
-            .windows
-            .iter()
-            .filter(|w| w.0 == i + 1)
-            .skip(1)
-            .map(|w| w.2)
-            .collect();
-        let allocating = w.iter().filter(|&&n| n > 0).count();
-        println!(
-            "step {} '{}': {} iterations, {} windows after the first, {} allocating, {} allocations",
-            i + 1,
-            s.name,
-            s.iterations,
-            w.len(),
-            allocating,
-            w.iter().sum::<u64>()
-        );
+        let label = format!("step {} '{}', {} iterations", i + 1, s.name, s.iterations);
+        let (w, allocating) = obs.after_first(i + 1, &label);
         if w.is_empty() {
             continue;
         }
@@ -123,11 +132,7 @@ fn step_loops_allocate_only_when_a_buffer_outgrows_its_capacity() {
 
     // The explicit loop: the membrane shear benchmark, 6 000 triangles (enough for the
     // element passes to run in parallel), two steps.
-    let mut obs = AllocationWindows {
-        step: 0,
-        last: None,
-        windows: Vec::with_capacity(100_000),
-    };
+    let mut obs = AllocationWindows::new();
     run_shear(
         &ShearConfig::isotropic(6000, ShearMethod::Explicit),
         &mut obs,
@@ -135,19 +140,7 @@ fn step_loops_allocate_only_when_a_buffer_outgrows_its_capacity() {
     .unwrap();
     assert_eq!(obs.step, 2);
     for step in 1..=obs.step {
-        let w: Vec<u64> = obs
-            .windows
-            .iter()
-            .filter(|w| w.0 == step)
-            .skip(1)
-            .map(|w| w.2)
-            .collect();
-        let allocating = w.iter().filter(|&&n| n > 0).count();
-        println!(
-            "shear step {step}: {} windows after the first, {allocating} allocating, {} allocations",
-            w.len(),
-            w.iter().sum::<u64>()
-        );
+        let (w, allocating) = obs.after_first(step, &format!("shear step {step}"));
         assert!(w.len() >= 50, "{} windows", w.len());
         // the procedure's force history takes a row per frame and doubles its capacity a few
         // times (log2 of the frames); the loop itself allocates nothing
