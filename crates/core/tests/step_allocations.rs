@@ -9,7 +9,8 @@
 //! nothing, and a step whose contact lists grow allocates only when a list outgrows the largest
 //! it has been (the lists keep their capacity), in a few of its windows. Before `run_step` ran
 //! its loop on a rayon thread, every window allocated (rayon's injector takes a new block every
-//! 63 passes handed in from outside the pool).
+//! 63 passes handed in from outside the pool). The pool's threads are started before counting:
+//! their start-up is the pool's, not the loop's.
 #![allow(unsafe_code)] // the counting allocator only forwards to `System`
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -99,6 +100,12 @@ impl Observer for AllocationWindows {
 
 #[test]
 fn step_loops_allocate_only_when_a_buffer_outgrows_its_capacity() {
+    // Start every thread of rayon's global pool before counting. The pool is built on first
+    // use and a worker allocates its own job queues when its thread starts; on a loaded
+    // machine a worker can start after the first window (seen in CI: 2 allocations in the
+    // second window of the first step, from `rayon_core::registry::main_loop`). `broadcast`
+    // returns once every thread of the pool has run it, so each has started.
+    rayon::broadcast(|_| ());
     let d = Design::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../data/designs/test-48.toml"
