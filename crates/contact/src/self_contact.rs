@@ -1844,8 +1844,6 @@ impl SelfContact {
                         out,
                         &x,
                         tris,
-                        tri_edges,
-                        edges,
                         node_law,
                         normals,
                         skip,
@@ -2218,8 +2216,10 @@ enum Feature {
     Far,
     /// Face interior.
     Face,
-    /// Interior of the edge with this global id.
-    Edge(u32),
+    /// Interior of the edge joining these two nodes (smaller id first): the nodes, not the
+    /// edge's id, so that comparing features and testing whether a triangle contains one read
+    /// no table (PERFORMANCE "Self-contact", session 28).
+    Edge([u32; 2]),
     /// This node.
     Vertex(u32),
 }
@@ -2227,8 +2227,8 @@ enum Feature {
 /// Classification of one vertex–triangle candidate of a vertex group.
 #[derive(Clone, Copy, Debug)]
 struct Cls {
-    /// The candidate's triangle.
-    t: u32,
+    /// The candidate triangle's corners.
+    tri: [u32; 3],
     feature: Feature,
     pt: PointTriangle,
     sep: Vector,
@@ -2334,7 +2334,7 @@ impl<'a> Skip<'a> {
 
 /// The feature of `tri` holding the closest point, from the barycentric pattern.
 #[inline]
-fn feature_of(pt: &PointTriangle, tri: &[u32; 3], tri_edges: &[u32; 3]) -> Feature {
+fn feature_of(pt: &PointTriangle, tri: &[u32; 3]) -> Feature {
     if pt.in_face {
         return Feature::Face;
     }
@@ -2352,7 +2352,8 @@ fn feature_of(pt: &PointTriangle, tri: &[u32; 3], tri_edges: &[u32; 3]) -> Featu
     } else {
         2
     };
-    Feature::Edge(tri_edges[k])
+    let (a, b) = (tri[k], tri[(k + 1) % 3]);
+    Feature::Edge([a.min(b), a.max(b)])
 }
 
 /// Narrow phase of one vertex's candidates (all with the same `v`, sorted by triangle):
@@ -2365,8 +2366,6 @@ fn vertex_group(
     out: &mut Vec<Active>,
     x: &impl Fn(u32) -> Vector,
     tris: &[[u32; 3]],
-    tri_edges: &[[u32; 3]],
-    edges: &[[u32; 2]],
     law: &[[f64; 3]],
     normals: Option<&[Vector]>,
     skip: Skip<'_>,
@@ -2376,10 +2375,11 @@ fn vertex_group(
     cls.clear();
     for &(gi, d0) in group {
         let c = &mut cands[gi as usize];
-        if !skip.vt(c, &tris[c.t as usize], d0) {
+        let tri = tris[c.t as usize];
+        if !skip.vt(c, &tri, d0) {
             // Provably beyond the gap, no side to forget: what the exact test would say.
             cls.push(Cls {
-                t: c.t,
+                tri,
                 feature: Feature::Far,
                 pt: FAR,
                 sep: Vector::ZERO,
@@ -2387,7 +2387,6 @@ fn vertex_group(
             });
             continue;
         }
-        let tri = tris[c.t as usize];
         // Squared: the root is taken only for a pair that carries a force off the face.
         let (pt, sep, dist2) = closest_on(p, &tri, x);
         // Not within the gap (its gap and stiffness at the closest point: [`vt_law`]): no
@@ -2400,10 +2399,10 @@ fn vertex_group(
             c.side = 0;
             Feature::Far
         } else {
-            feature_of(&pt, &tri, &tri_edges[c.t as usize])
+            feature_of(&pt, &tri)
         };
         cls.push(Cls {
-            t: c.t,
+            tri,
             feature,
             pt,
             sep,
@@ -2412,21 +2411,20 @@ fn vertex_group(
     }
     for (i, &(gi, _)) in group.iter().enumerate() {
         let Cls {
+            tri,
             feature,
             pt,
             sep,
             dist2,
-            ..
         } = cls[i];
         let c = &mut cands[gi as usize];
-        let tri = tris[c.t as usize];
         let (d, u) = match feature {
             Feature::Far => continue,
             Feature::Face => sided_face_distance(c, face_normal(normals, c.t, &tri, x), sep),
             Feature::Edge(_) | Feature::Vertex(_) => {
                 // Outside the face region (within the gap): the side is not used; it was
                 // forgotten when the pair was last farther than the gap.
-                if dist2 <= 0.0 || !owns(i, feature, cls, tris, edges) {
+                if dist2 <= 0.0 || !owns(i, feature, cls) {
                     continue;
                 }
                 let dist = dist2.sqrt();
@@ -2678,7 +2676,7 @@ fn vertex_group_ie(
 /// in its face or on another edge, that closer feature is the owner instead). The feature
 /// nearest to the vertex over the whole group always passes this test, so a vertex within the
 /// gap of the surface always has a pair.
-fn owns(i: usize, feature: Feature, cls: &[Cls], tris: &[[u32; 3]], edges: &[[u32; 2]]) -> bool {
+fn owns(i: usize, feature: Feature, cls: &[Cls]) -> bool {
     for (j, c) in cls.iter().enumerate() {
         if c.feature == feature {
             if j < i {
@@ -2689,12 +2687,9 @@ fn owns(i: usize, feature: Feature, cls: &[Cls], tris: &[[u32; 3]], edges: &[[u3
         if c.feature == Feature::Far {
             continue;
         }
-        let tri = &tris[c.t as usize];
+        let tri = &c.tri;
         let contains = match feature {
-            Feature::Edge(e) => {
-                let [a, b] = edges[e as usize];
-                tri.contains(&a) && tri.contains(&b)
-            }
+            Feature::Edge([a, b]) => tri.contains(&a) && tri.contains(&b),
             Feature::Vertex(n) => tri.contains(&n),
             _ => false,
         };
