@@ -321,10 +321,29 @@ struct EeCand {
     b: u32,
 }
 
+/// One entry of a vertex–triangle inner list (`SelfContact::vt_inner`): the candidate, what
+/// the narrow phase reads of it, and its clearance at the last inner refresh. The vertex, the
+/// triangle and its corners are copied in at the refresh, so the narrow phase streams through
+/// one array instead of reading the candidate and then the triangle table for each entry
+/// (PERFORMANCE "Self-contact", session 28).
+#[derive(Clone, Copy, Debug)]
+struct InnerVt {
+    /// Index of the candidate in its chunk (`vt_chunks[ci]`, where its side is kept).
+    i: u32,
+    /// The vertex.
+    v: u32,
+    /// The triangle.
+    t: u32,
+    /// The triangle's corners.
+    tri: [u32; 3],
+    /// Clearance `c₀ = d₀ − g` at the last inner refresh.
+    c0: f64,
+}
+
 /// One chunk of the vertex–triangle narrow phase: candidates, inner list, output, scratch.
 type VtChunkItem<'a> = (
     (
-        (&'a mut Vec<VtCand>, &'a Vec<(u32, f64)>),
+        (&'a mut Vec<VtCand>, &'a Vec<InnerVt>),
         (&'a mut Vec<Active>, &'a mut VtScratch),
     ),
     (&'a f64, &'a mut bool),
@@ -479,7 +498,7 @@ pub struct SelfContact {
     /// The Verlet list is per pair in the same way: a pair is kept at a build when
     /// `d < g + 2·margin`, so pairs whose nodes have small gaps (fine triangles) do not
     /// crowd the lists with the radius the largest gap needs.
-    vt_inner: Vec<Vec<(u32, f64)>>,
+    vt_inner: Vec<Vec<InnerVt>>,
     /// Per chunk of the inner lists: the smallest clearance `c₀`, and (vertex–triangle)
     /// whether a candidate remembers a side. A chunk whose smallest `c₀` is at least `2δ` and
     /// that remembers no side is skipped whole: the narrow phase of a film not in contact
@@ -1636,7 +1655,7 @@ impl SelfContact {
             self.vt_chunks[..nvt]
                 .par_iter_mut()
                 .zip(self.vt_inner[..nvt].par_iter_mut()),
-            |(cands, inner): (&mut Vec<VtCand>, &mut Vec<(u32, f64)>)| {
+            |(cands, inner): (&mut Vec<VtCand>, &mut Vec<InnerVt>)| {
                 inner.clear();
                 for (i, c) in cands.iter_mut().enumerate() {
                     let p = x(c.v);
@@ -1649,7 +1668,13 @@ impl SelfContact {
                         f64::INFINITY
                     };
                     if clearance < r_in {
-                        inner.push((i as u32, clearance));
+                        inner.push(InnerVt {
+                            i: i as u32,
+                            v: c.v,
+                            t: c.t,
+                            tri,
+                            c0: clearance,
+                        });
                     } else {
                         c.side = 0;
                     }
@@ -1660,9 +1685,9 @@ impl SelfContact {
         self.vt_sided.clear();
         for (inner, cands) in self.vt_inner[..nvt].iter().zip(&self.vt_chunks[..nvt]) {
             self.vt_min
-                .push(inner.iter().map(|e| e.1).fold(f64::INFINITY, f64::min));
+                .push(inner.iter().map(|e| e.c0).fold(f64::INFINITY, f64::min));
             self.vt_sided
-                .push(inner.iter().any(|&(i, _)| cands[i as usize].side != 0));
+                .push(inner.iter().any(|e| cands[e.i as usize].side != 0));
         }
         self.refresh_inner_ee(positions);
     }
@@ -1801,20 +1826,17 @@ impl SelfContact {
                 }
                 let mut g0 = 0;
                 while g0 < inner.len() {
-                    let v = cands[inner[g0].0 as usize].v;
+                    let v = inner[g0].v;
                     let mut g1 = g0 + 1;
-                    while g1 < inner.len() && cands[inner[g1].0 as usize].v == v {
+                    while g1 < inner.len() && inner[g1].v == v {
                         g1 += 1;
                     }
                     let group = &inner[g0..g1];
                     // Sides first: they need no positions. A vertex with a side (the common
                     // case in a fold) is evaluated, its pairs marked far by `reach` alone.
-                    let sided = group.iter().any(|&(i, _)| cands[i as usize].side != 0);
-                    let near = sided
-                        || group.iter().any(|&(i, c0)| {
-                            let c = &cands[i as usize];
-                            skip.vt(c, &tris[c.t as usize], c0)
-                        });
+                    let sided = group.iter().any(|e| cands[e.i as usize].side != 0);
+                    // (No side here unless `sided`: the test below sees side 0.)
+                    let near = sided || group.iter().any(|e| skip.vt(0, e));
                     let skip = if sided { skip.global() } else { *skip };
                     if !near {
                         g0 = g1;
@@ -1828,7 +1850,7 @@ impl SelfContact {
                             &mut cls.ids,
                             out,
                             &x,
-                            (tris, tri_edges, edges),
+                            (tri_edges, edges),
                             node_law,
                             normals,
                             skip,
@@ -1843,14 +1865,13 @@ impl SelfContact {
                         &mut cls.cls,
                         out,
                         &x,
-                        tris,
                         node_law,
                         normals,
                         skip,
                     );
                     g0 = g1;
                 }
-                *sided = inner.iter().any(|&(i, _)| cands[i as usize].side != 0);
+                *sided = inner.iter().any(|e| cands[e.i as usize].side != 0);
             }
         );
 
@@ -2306,11 +2327,12 @@ impl<'a> Skip<'a> {
     /// Whether a vertex–triangle candidate must be evaluated: it may be within its gap now,
     /// or it remembers a side (it was within the gap at its last evaluation).
     #[inline]
-    fn vt(&self, c: &VtCand, tri: &[u32; 3], c0: f64) -> bool {
-        c.side != 0
-            || self.may_close(c0, |u| {
-                let uv = Self::u(u, c.v);
-                tri.iter()
+    fn vt(&self, side: i8, e: &InnerVt) -> bool {
+        side != 0
+            || self.may_close(e.c0, |u| {
+                let uv = Self::u(u, e.v);
+                e.tri
+                    .iter()
                     .map(|&k| (uv - Self::u(u, k)).length_squared())
                     .fold(0.0, f64::max)
             })
@@ -2361,22 +2383,21 @@ fn feature_of(pt: &PointTriangle, tri: &[u32; 3]) -> Feature {
 #[allow(clippy::too_many_arguments)]
 fn vertex_group(
     cands: &mut [VtCand],
-    group: &[(u32, f64)],
+    group: &[InnerVt],
     cls: &mut Vec<Cls>,
     out: &mut Vec<Active>,
     x: &impl Fn(u32) -> Vector,
-    tris: &[[u32; 3]],
     law: &[[f64; 3]],
     normals: Option<&[Vector]>,
     skip: Skip<'_>,
 ) {
-    let v = cands[group[0].0 as usize].v;
+    let v = group[0].v;
     let p = x(v);
     cls.clear();
-    for &(gi, d0) in group {
-        let c = &mut cands[gi as usize];
-        let tri = tris[c.t as usize];
-        if !skip.vt(c, &tri, d0) {
+    for e in group {
+        let c = &mut cands[e.i as usize];
+        let tri = e.tri;
+        if !skip.vt(c.side, e) {
             // Provably beyond the gap, no side to forget: what the exact test would say.
             cls.push(Cls {
                 tri,
@@ -2409,7 +2430,7 @@ fn vertex_group(
             dist2,
         });
     }
-    for (i, &(gi, _)) in group.iter().enumerate() {
+    for (i, e) in group.iter().enumerate() {
         let Cls {
             tri,
             feature,
@@ -2417,10 +2438,10 @@ fn vertex_group(
             sep,
             dist2,
         } = cls[i];
-        let c = &mut cands[gi as usize];
+        let c = &mut cands[e.i as usize];
         let (d, u) = match feature {
             Feature::Far => continue,
-            Feature::Face => sided_face_distance(c, face_normal(normals, c.t, &tri, x), sep),
+            Feature::Face => sided_face_distance(c, face_normal(normals, e.t, &tri, x), sep),
             Feature::Edge(_) | Feature::Vertex(_) => {
                 // Outside the face region (within the gap): the side is not used; it was
                 // forgotten when the pair was last farther than the gap.
@@ -2503,8 +2524,9 @@ struct VtScratch {
     near: usize,
 }
 
-/// Triangles, their edge ids and the edges: the topology a vertex group reads.
-type MeshRefs<'a> = (&'a [[u32; 3]], &'a [[u32; 3]], &'a [[u32; 2]]);
+/// The triangles' edge ids and the edges: the topology an inclusion–exclusion vertex group
+/// reads (the corners come with the inner list).
+type MeshRefs<'a> = (&'a [[u32; 3]], &'a [[u32; 2]]);
 
 /// Marks a node id among the edge ids of [`VtScratch::ids`].
 const NODE_TAG: u32 = 1 << 31;
@@ -2588,29 +2610,29 @@ fn ie_term(
 #[allow(clippy::too_many_arguments)]
 fn vertex_group_ie(
     cands: &mut [VtCand],
-    group: &[(u32, f64)],
+    group: &[InnerVt],
     ids: &mut Vec<u32>,
     out: &mut Vec<Active>,
     x: &impl Fn(u32) -> Vector,
-    (tris, tri_edges, edges): MeshRefs<'_>,
+    (tri_edges, edges): MeshRefs<'_>,
     law: &[[f64; 3]],
     normals: Option<&[Vector]>,
     skip: Skip<'_>,
     (edge_w, node_w): (&[f64], &[f64]),
 ) {
-    let v = cands[group[0].0 as usize].v;
+    let v = group[0].v;
     let p = x(v);
     ids.clear();
-    for &(gi, d0) in group {
-        let c = &mut cands[gi as usize];
-        if !skip.vt(c, &tris[c.t as usize], d0) {
+    for e in group {
+        let c = &mut cands[e.i as usize];
+        if !skip.vt(c.side, e) {
             // provably beyond the gap, and so are its edges and nodes
             continue;
         }
-        let tri = tris[c.t as usize];
+        let tri = e.tri;
         let (pt, sep, dist2) = closest_on(p, &tri, x);
         // its edges and nodes may be within their own (interpolated) gaps even where it is not
-        ids.extend(tri_edges[c.t as usize]);
+        ids.extend(tri_edges[e.t as usize]);
         ids.extend(tri.map(|n| n | NODE_TAG));
         let g = vt_gap(law, v, &tri, &pt.bary);
         if dist2 >= g * g {
@@ -2618,7 +2640,7 @@ fn vertex_group_ie(
             continue;
         }
         let (d, u) = if pt.in_face {
-            sided_face_distance(c, face_normal(normals, c.t, &tri, x), sep)
+            sided_face_distance(c, face_normal(normals, e.t, &tri, x), sep)
         } else {
             if dist2 <= 0.0 {
                 continue;
