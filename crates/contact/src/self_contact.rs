@@ -2251,18 +2251,12 @@ struct Cls {
     /// The candidate triangle's corners.
     tri: [u32; 3],
     feature: Feature,
-    pt: PointTriangle,
+    /// Barycentric weights of the closest point.
+    bary: [f64; 3],
     sep: Vector,
     /// Squared distance to the closest point.
     dist2: f64,
 }
-
-/// Placeholder closest point of a candidate skipped as provably beyond the gap.
-const FAR: PointTriangle = PointTriangle {
-    bary: [0.0; 3],
-    closest: Vector::ZERO,
-    in_face: false,
-};
 
 /// Which inner candidates the narrow phase may skip, from their clearance `c₀ = d₀ − g` at the
 /// last inner refresh (`d₀` the exact distance there, `g` the pair's gap bound) and how far
@@ -2402,7 +2396,7 @@ fn vertex_group(
             cls.push(Cls {
                 tri,
                 feature: Feature::Far,
-                pt: FAR,
+                bary: [0.0; 3],
                 sep: Vector::ZERO,
                 dist2: f64::INFINITY,
             });
@@ -2425,7 +2419,7 @@ fn vertex_group(
         cls.push(Cls {
             tri,
             feature,
-            pt,
+            bary: pt.bary,
             sep,
             dist2,
         });
@@ -2434,7 +2428,7 @@ fn vertex_group(
         let Cls {
             tri,
             feature,
-            pt,
+            bary,
             sep,
             dist2,
         } = cls[i];
@@ -2452,13 +2446,13 @@ fn vertex_group(
                 (dist, sep / dist)
             }
         };
-        let (gap, k) = vt_law(law, v, &tri, &pt.bary);
+        let (gap, k) = vt_law(law, v, &tri, &bary);
         if d >= gap || u == Vector::ZERO {
             continue;
         }
         let pen = gap - d;
         let f = u * (k * pen);
-        let w = [1.0, -pt.bary[0], -pt.bary[1], -pt.bary[2]];
+        let w = [1.0, -bary[0], -bary[1], -bary[2]];
         out.push(Active {
             nodes: [v, tri[0], tri[1], tri[2]],
             f: w.map(|wi| (f * wi).to_array()),
