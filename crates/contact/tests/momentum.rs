@@ -216,6 +216,53 @@ fn single_pair_force_matches_hand_computation() {
 }
 
 #[test]
+fn remembered_side_survives_list_builds_and_inner_refreshes() {
+    // The pair of `single_pair_force_matches_hand_computation`, pushed through the face, then
+    // slid across it below the face (z = −0.2·gap) in steps that refresh the inner list and
+    // rebuild the candidate list: the side the pair took before it was pushed through is kept
+    // (the narrow phase keeps it in the inner list between refreshes), so the force stays
+    // upward, k·1.2·gap, at every step.
+    let gap = 0.01;
+    let k = 1000.0;
+    let mut pos = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.25, 0.25, 0.3 * gap],
+        [0.25, 0.35, 0.5],
+        [0.35, 0.25, 0.5],
+    ];
+    let tris = [[0, 1, 2], [3, 4, 5]];
+    let mut c = SelfContact::new(6, &tris, gap, constant(k)).unwrap();
+    let mut f = vec![[0.0; 3]; 6];
+    c.compute(&pos, &mut f).unwrap();
+    pos[3][2] = -0.2 * gap;
+    let (mut refreshes, mut builds) = (0, 0);
+    for step in 0..40 {
+        if step > 0 {
+            // slide the upper triangle along x (0.5·gap per step, 0.2 in all)
+            for p in &mut pos[3..] {
+                p[0] += 0.5 * gap;
+            }
+        }
+        if step == 20 {
+            c.invalidate();
+        }
+        let mut f = vec![[0.0; 3]; 6];
+        let s = c.compute(&pos, &mut f).unwrap();
+        refreshes += s.inner_list_rebuilt as usize;
+        builds += s.list_rebuilt as usize;
+        assert_eq!(s.vertex_triangle_pairs, 1, "step {step}: {s:?}");
+        assert!(
+            (f[3][2] - k * 1.2 * gap).abs() < 1e-9 * k * gap,
+            "step {step}: {:?} {s:?}",
+            f[3]
+        );
+    }
+    assert!(refreshes >= 3 && builds >= 2, "{refreshes} refreshes, {builds} builds");
+}
+
+#[test]
 fn stiffness_rows_of_a_single_pair_match_hand_computation() {
     // The pair of `single_pair_force_matches_hand_computation`: weights w = (1, −½, −¼, −¼)
     // along u = z, stiffness k. Its stiffness k w wᵀ ⊗ u uᵀ has row sums k |w_i| Σ|w_j| with
