@@ -44,6 +44,21 @@ fn constant(k: f64) -> ContactOptions {
     }
 }
 
+/// One triangle at z = 0 (legs of length 1) and a separate small triangle whose lowest
+/// vertex (node 3) is `z` above the interior point (0.25, 0.25), the upper triangle rising
+/// steeply so that no edge comes within a gap of 0.01: a single vertex–triangle pair.
+fn single_pair(z: f64) -> (Vec<P>, [[u32; 3]; 2]) {
+    let pos = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.25, 0.25, z],
+        [0.25, 0.35, 0.5],
+        [0.35, 0.25, 0.5],
+    ];
+    (pos, [[0, 1, 2], [3, 4, 5]])
+}
+
 #[test]
 fn forces_conserve_linear_and_angular_momentum() {
     let gap = 0.01;
@@ -182,15 +197,7 @@ fn single_pair_force_matches_hand_computation() {
     let gap = 0.01;
     let k = 1000.0;
     let z = 0.3 * gap;
-    let pos = vec![
-        [0.0, 0.0, 0.0],
-        [1.0, 0.0, 0.0],
-        [0.0, 1.0, 0.0],
-        [0.25, 0.25, z],
-        [0.25, 0.35, 0.5],
-        [0.35, 0.25, 0.5],
-    ];
-    let tris = [[0, 1, 2], [3, 4, 5]];
+    let (pos, tris) = single_pair(z);
     let mut c = SelfContact::new(6, &tris, gap, constant(k)).unwrap();
     let mut f = vec![[0.0; 3]; 6];
     let s = c.compute(&pos, &mut f).unwrap();
@@ -224,15 +231,7 @@ fn remembered_side_survives_list_builds_and_inner_refreshes() {
     // upward, k·1.2·gap, at every step.
     let gap = 0.01;
     let k = 1000.0;
-    let mut pos = vec![
-        [0.0, 0.0, 0.0],
-        [1.0, 0.0, 0.0],
-        [0.0, 1.0, 0.0],
-        [0.25, 0.25, 0.3 * gap],
-        [0.25, 0.35, 0.5],
-        [0.35, 0.25, 0.5],
-    ];
-    let tris = [[0, 1, 2], [3, 4, 5]];
+    let (mut pos, tris) = single_pair(0.3 * gap);
     let mut c = SelfContact::new(6, &tris, gap, constant(k)).unwrap();
     let mut f = vec![[0.0; 3]; 6];
     c.compute(&pos, &mut f).unwrap();
@@ -259,7 +258,10 @@ fn remembered_side_survives_list_builds_and_inner_refreshes() {
             f[3]
         );
     }
-    assert!(refreshes >= 3 && builds >= 2, "{refreshes} refreshes, {builds} builds");
+    assert!(
+        refreshes >= 3 && builds >= 2,
+        "{refreshes} refreshes, {builds} builds"
+    );
 }
 
 #[test]
@@ -269,15 +271,7 @@ fn stiffness_rows_of_a_single_pair_match_hand_computation() {
     // Σ|w_j| = 2: 2k on the vertex, k, ½k, ½k on the triangle's nodes.
     let gap = 0.01;
     let k = 1000.0;
-    let pos = vec![
-        [0.0, 0.0, 0.0],
-        [1.0, 0.0, 0.0],
-        [0.0, 1.0, 0.0],
-        [0.25, 0.25, 0.3 * gap],
-        [0.25, 0.35, 0.5],
-        [0.35, 0.25, 0.5],
-    ];
-    let tris = [[0, 1, 2], [3, 4, 5]];
+    let (pos, tris) = single_pair(0.3 * gap);
     let mut c = SelfContact::new(6, &tris, gap, constant(k)).unwrap();
     let mut f = vec![[0.0; 3]; 6];
     c.compute(&pos, &mut f).unwrap();
