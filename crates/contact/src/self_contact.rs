@@ -1662,9 +1662,14 @@ impl SelfContact {
                         let q = Aabb::new(p0.min(p1), p0.max(p1));
                         let start = out.len();
                         for leaf in bvh.intersect_aabb(&q) {
-                            n_hits += 1;
                             let eb = leaf_edges[leaf as usize];
-                            if eb <= ea || !eligible[eb as usize] {
+                            // A stale leaf is not counted: the build work that steers the
+                            // margin (`adapt_margin`) is that of a tree of the eligible edges.
+                            if !eligible[eb as usize] {
+                                continue;
+                            }
+                            n_hits += 1;
+                            if eb <= ea {
                                 continue;
                             }
                             let f = edges[eb as usize];
