@@ -32,8 +32,7 @@
 //!    when its SAH cost has degraded) and each contact vertex is queried as a point against
 //!    it. Edge–edge candidates are searched only among *eligible* edges — free edges and
 //!    edges whose ridge rise exceeds `RISE_ELIGIBLE·gap` (see [`crate::edge_weight`]) — in a
-//!    BVH over them (refitted while they stay the same edges, else built afresh): a flat
-//!    film has almost none. Pairs sharing a node are
+//!    BVH built afresh over them: a flat film has almost none. Pairs sharing a node are
 //!    dropped, the rest kept if their exact distance is `< r`; lists are sorted by
 //!    (vertex, triangle) / (edge, edge) and the remembered side of each vertex–triangle pair
 //!    is carried over from the old list.
@@ -119,9 +118,6 @@ type P = [f64; 3];
 /// Fixed chunk length of every parallel loop: the work split, and hence the order in which
 /// results are combined, does not depend on the number of threads.
 const CHUNK: usize = 1024;
-
-/// `SelfContact::leaf_of` of an edge without a leaf in the edge tree.
-const NO_LEAF: u32 = u32::MAX;
 
 /// Meshes with fewer nodes than this run every loop on the calling thread. Handing work to
 /// the rayon pool from outside it costs a thread wake-up and a blocking wait (≈ 10 µs, far
@@ -547,14 +543,7 @@ pub struct SelfContact {
     /// Edges taking part in the edge–edge broad phase: on, and with a rise above
     /// `RISE_ELIGIBLE·gap` (or free) at the last list build.
     edge_eligible: Vec<bool>,
-    /// The eligible edges in ascending order at the last build, then those that joined since
-    /// (`extend_edge_list`): the edges whose pairs the edge–edge list holds.
     eligible_edges: Vec<u32>,
-    /// The edge of each leaf of the edge tree (leaf `i` is edge `tree_edges[i]`), and the leaf
-    /// of each edge (`NO_LEAF` if none). The tree keeps leaves of edges no longer eligible
-    /// (their hits are skipped) so that a build can refit it ([`SelfContact::build_edge_list`]).
-    tree_edges: Vec<u32>,
-    leaf_of: Vec<u32>,
     /// Edges that once joined the edge–edge list between builds (they became bent): they stay
     /// eligible at the following builds, so an edge whose bend hovers about the threshold
     /// does not join the list again and again (cost only: an eligible edge that is flat has no
@@ -716,8 +705,6 @@ impl SelfContact {
             edge_bend: Vec::new(),
             edge_eligible: Vec::new(),
             eligible_edges: Vec::new(),
-            tree_edges: Vec::new(),
-            leaf_of: Vec::new(),
             edge_sticky: Vec::new(),
             bends_full: false,
             x_bend: vec![[0.0; 3]; n_nodes],
@@ -969,12 +956,9 @@ impl SelfContact {
         self.bend_monotone = false;
     }
 
-    /// Forces the broad phase at the next step (e.g. after positions were reset), with the
-    /// edge tree built afresh over the eligible edges rather than refitted (the tests' fresh
-    /// reference: `tests/adaptive_margin.rs`).
+    /// Forces the broad phase at the next step (e.g. after positions were reset).
     pub fn invalidate(&mut self) {
         self.list_valid = false;
-        self.edge_tree.built = false;
     }
 
     /// Candidate-list builds so far (broad-phase runs).
@@ -1249,11 +1233,7 @@ impl SelfContact {
             self.hits
                 .extend(bvh.intersect_aabb(&Aabb::new(p0.min(p1), p0.max(p1))));
             for &leaf in &self.hits {
-                let b = self.tree_edges[leaf as usize];
-                if !self.edge_eligible[b as usize] {
-                    // A leaf kept for an edge no longer eligible (or `a`'s own).
-                    continue;
-                }
+                let b = self.eligible_edges[leaf as usize];
                 let f = edges[b as usize];
                 if excl.ee(e, f) {
                     continue;
@@ -1273,15 +1253,9 @@ impl SelfContact {
                 }
             }
             let bx = exact_box(&[xr[e[0] as usize], xr[e[1] as usize]]);
-            // A new leaf, or the one `a` kept from an earlier build: written at the positions of
-            // the last build either way.
-            if self.leaf_of[a as usize] == NO_LEAF {
-                self.leaf_of[a as usize] = self.tree_edges.len() as u32;
-                self.tree_edges.push(a);
-            }
             bvh.insert(
                 Aabb::new(bx.mins - fat, bx.maxs + fat),
-                self.leaf_of[a as usize],
+                self.eligible_edges.len() as u32,
             );
             self.eligible_edges.push(a);
             self.edge_eligible[a as usize] = true;
@@ -1545,11 +1519,8 @@ impl SelfContact {
     }
 
     /// Edge–edge broad phase at `positions` with search radius `r`: the eligible edges (on,
-    /// and a rise past `RISE_ELIGIBLE·gap` or free), a BVH over them, and the
-    /// pairs closer than `r − gap + g` (`g` the pair's gap). The BVH is refitted when the
-    /// eligible edges are those already in it (on a balloon nearly every edge is eligible at
-    /// every build), else built afresh; the pairs do not depend on which (every hit is
-    /// tested by its exact distance, and each edge's pairs are sorted). Run with every list build (`r = gap + 2·margin`), and by
+    /// and a rise past `RISE_ELIGIBLE·gap` or free), a BVH built afresh over them, and the
+    /// pairs closer than `r − gap + g` (`g` the pair's gap). Run with every list build (`r = gap + 2·margin`), and by
     /// [`extend_edge_list`](Self::extend_edge_list) at the positions of the last build when
     /// many edges became bent since then.
     fn build_edge_list(&mut self, positions: &[P], r: f64) {
@@ -1581,49 +1552,15 @@ impl SelfContact {
         } else {
             self.edge_eligible.resize(edges.len(), false);
         }
-        // Refit the tree when the eligible edges are nearly those of its leaves: the edges
-        // without a leaf get one, the leaves of edges no longer eligible stay (their hits are
-        // skipped below). Otherwise (more than an eighth of the leaves would be new or
-        // stale) the leaves become the eligible edges and the tree is built afresh. A cost
-        // rule only: the pairs are the same either way.
-        self.leaf_of.resize(edges.len(), NO_LEAF);
-        let with_leaf = self
-            .eligible_edges
-            .iter()
-            .filter(|&&e| self.leaf_of[e as usize] != NO_LEAF)
-            .count();
-        let (new, stale) = (
-            self.eligible_edges.len() - with_leaf,
-            self.tree_edges.len() - with_leaf,
-        );
-        let n_leaves = self.tree_edges.len();
-        if self.edge_tree.built && 8 * new <= n_leaves && 8 * stale <= n_leaves {
-            for &e in &self.eligible_edges {
-                if self.leaf_of[e as usize] == NO_LEAF {
-                    self.leaf_of[e as usize] = self.tree_edges.len() as u32;
-                    self.tree_edges.push(e);
-                }
-            }
-        } else {
-            for &e in &self.tree_edges {
-                self.leaf_of[e as usize] = NO_LEAF;
-            }
-            self.tree_edges.clear();
-            self.tree_edges.extend_from_slice(&self.eligible_edges);
-            for (i, &e) in self.tree_edges.iter().enumerate() {
-                self.leaf_of[e as usize] = i as u32;
-            }
-            self.edge_tree.built = false;
-        }
-        let leaf_edges = &self.tree_edges;
-        fill_parallel(&mut self.edge_tree.updates, leaf_edges.len(), |i| {
-            let e = edges[leaf_edges[i] as usize];
+        let elig = &self.eligible_edges;
+        fill_parallel(&mut self.edge_tree.updates, elig.len(), |i| {
+            let e = edges[elig[i] as usize];
             let b = exact_box(&[positions[e[0] as usize], positions[e[1] as usize]]);
             (Aabb::new(b.mins - fat, b.maxs + fat), i as u32, 0.0)
         });
+        self.edge_tree.built = false;
         if self.opts.edge_edge {
-            // Refitted, or rebuilt when its SAH cost has degraded: not counted as a BVH
-            // rebuild (those count the triangle tree's).
+            // Always built afresh (over the eligible edges): not counted as a BVH rebuild.
             self.edge_tree.update(&mut self.ws, ratio, false, small);
         }
         // Edge–edge candidates.
@@ -1636,8 +1573,7 @@ impl SelfContact {
             }
             let bvh = &self.edge_tree.bvh;
             let hits = &self.hits_count;
-            let leaf_edges = &self.tree_edges;
-            let eligible = &self.edge_eligible;
+            let eligible = &self.eligible_edges;
             let edge_gap = &self.edge_gap;
             // The pair's own radius: `r` less what its gap is below the largest.
             let slack = self.gap;
@@ -1662,13 +1598,8 @@ impl SelfContact {
                         let q = Aabb::new(p0.min(p1), p0.max(p1));
                         let start = out.len();
                         for leaf in bvh.intersect_aabb(&q) {
-                            let eb = leaf_edges[leaf as usize];
-                            // A stale leaf is not counted: the build work that steers the
-                            // margin (`adapt_margin`) is that of a tree of the eligible edges.
-                            if !eligible[eb as usize] {
-                                continue;
-                            }
                             n_hits += 1;
+                            let eb = eligible[leaf as usize];
                             if eb <= ea {
                                 continue;
                             }

@@ -1,8 +1,7 @@
 //! The adaptive Verlet margin (`ContactOptions::adaptive_margin`) and the extension of the
 //! edge–edge list by newly bent edges change the cost only: along the same trajectory the
 //! forces, energies and pair counts have the same bits as with the fixed margin
-//! `margin_factor·gap` and as with a fresh broad phase at every step (`invalidate`: the edge
-//! tree built afresh, where the other runs refit it; the force-carrying pairs are accumulated in (vertex, triangle) /
+//! `margin_factor·gap` and as with a fresh broad phase at every step (the force-carrying pairs are accumulated in (vertex, triangle) /
 //! (edge, edge) order whatever the candidate list holds), for one and two threads.
 
 mod common;
