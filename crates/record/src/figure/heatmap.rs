@@ -92,6 +92,8 @@ impl HeatMap<'_> {
             }
         }
         img.rect(cx0 - 1, y0 - 1, cx1, y1, BLACK);
+        // Widest tick label, so the bar's label can sit just right of the labels.
+        let mut label_right = cx1 + 9;
         if vmax > vmin {
             let (tv, step) = ticks(vmin, vmax, 6);
             for t in tv {
@@ -103,25 +105,20 @@ impl HeatMap<'_> {
                     1,
                     BLACK,
                 );
-                img.text(cx1 + 9, py - 7, &label(t, step), 2, BLACK);
+                let s = label(t, step);
+                img.text(cx1 + 9, py - 7, &s, 2, BLACK);
+                label_right = label_right.max(cx1 + 9 + Image::text_width(&s, 2));
             }
         } else {
-            img.text(
-                cx1 + 9,
-                (y0 + y1) / 2 - 7,
-                &label(vmin, vmin.abs().max(1.0)),
-                2,
-                BLACK,
-            );
+            let s = label(vmin, vmin.abs().max(1.0));
+            img.text(cx1 + 9, (y0 + y1) / 2 - 7, &s, 2, BLACK);
+            label_right = cx1 + 9 + Image::text_width(&s, 2);
         }
+        // The bar's label, rotated, 12 px right of the widest tick label (at most at the
+        // image's right edge, less a 4 px border): beside the numbers it names.
         let lw = Image::text_width(self.colorbar_label, 2);
-        img.text_vertical(
-            W - 22,
-            (y0 + y1) / 2 - lw / 2,
-            self.colorbar_label,
-            2,
-            BLACK,
-        );
+        let lx = (label_right + 12).min(W - Image::text_height(2) - 4);
+        img.text_vertical(lx, (y0 + y1) / 2 - lw / 2, self.colorbar_label, 2, BLACK);
         Ok(img)
     }
 
@@ -245,6 +242,63 @@ pub fn splat_to_grid(
         }
         if !changed {
             return grid;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Columns right of the colour bar (x ≥ `from`) holding any black pixel, left to right.
+    fn inked_columns(img: &Image, from: usize) -> Vec<usize> {
+        (from..img.width)
+            .filter(|&x| (0..img.height).any(|y| img.get(x, y) == BLACK))
+            .collect()
+    }
+
+    fn map(values: &[f64; 2]) -> Image {
+        HeatMap {
+            title: "t",
+            x_label: "x",
+            y_label: "y",
+            colorbar_label: "m",
+            x_range: (0.0, 1.0),
+            y_range: (0.0, 1.0),
+            nx: 2,
+            ny: 1,
+            values,
+            value_range: None,
+        }
+        .render()
+        .unwrap()
+    }
+
+    /// Regression: the bar's label was drawn at the image's right edge whatever the width of
+    /// the tick labels, 100 px and more from short labels such as "0.05". It now sits 12 px
+    /// right of the widest tick label (plus the blank top rows of its glyphs), inside the image.
+    #[test]
+    fn colorbar_label_sits_beside_its_tick_labels() {
+        let bar_right = (W - RIGHT + 54) as usize;
+        for values in [[0.0, 0.2], [0.0, 1.2e6], [-3.0e-7, 1.0e-7]] {
+            let img = map(&values);
+            let cols = inked_columns(&img, bar_right + 6);
+            // Tick labels start at bar_right + 9; the label is the last run of inked
+            // columns, after the widest gap.
+            let gap_at = (0..cols.len() - 1)
+                .max_by_key(|&i| cols[i + 1] - cols[i])
+                .unwrap();
+            let (ticks_end, label_start) = (cols[gap_at], cols[gap_at + 1]);
+            assert!(ticks_end > bar_right + 9, "{values:?}: no tick labels");
+            let gap = label_start - ticks_end - 1;
+            assert!(
+                (12..=12 + Image::text_height(2) as usize / 2).contains(&gap),
+                "{values:?}: {gap} px between the tick labels and the bar's label"
+            );
+            assert!(
+                *cols.last().unwrap() < W as usize - 3,
+                "{values:?}: label off the edge"
+            );
         }
     }
 }
