@@ -158,22 +158,23 @@ pub(super) fn draw_axes(
         );
     }
     let (yt, ys) = ticks(yr.0, yr.1, 6);
+    // Left edge of the widest y tick label, so the axis label can sit just left of it.
+    let mut labels_left = x0 - 10;
     for t in yt {
         let y = y1 as f64 - (t - yr.0) / (yr.1 - yr.0) * ph;
         img.line((x0 as f64 - 6.0, y), (x0 as f64 - 1.0, y), 1, BLACK);
         let s = label(t, ys);
-        img.text(
-            x0 - 10 - Image::text_width(&s, 2),
-            y.round() as i64 - 7,
-            &s,
-            2,
-            BLACK,
-        );
+        let lx = x0 - 10 - Image::text_width(&s, 2);
+        img.text(lx, y.round() as i64 - 7, &s, 2, BLACK);
+        labels_left = labels_left.min(lx);
     }
     let lw = Image::text_width(x_label, 2);
     img.text((x0 + x1) / 2 - lw / 2, y1 + 36, x_label, 2, BLACK);
+    // The y label, rotated, 12 px left of the widest tick label (at least 4 px from the
+    // image's left edge): beside the numbers it names.
     let lh = Image::text_width(y_label, 2);
-    img.text_vertical(10, (y0 + y1) / 2 - lh / 2, y_label, 2, BLACK);
+    let ly = (labels_left - 12 - Image::text_height(2)).max(4);
+    img.text_vertical(ly, (y0 + y1) / 2 - lh / 2, y_label, 2, BLACK);
     let _ = GREY;
 }
 
@@ -250,14 +251,22 @@ pub fn splat_to_grid(
 mod tests {
     use super::*;
 
-    /// Columns right of the colour bar (x ≥ `from`) holding any black pixel, left to right.
-    fn inked_columns(img: &Image, from: usize) -> Vec<usize> {
-        (from..img.width)
+    /// Columns in `range` holding any black pixel, left to right.
+    fn inked_columns(img: &Image, range: std::ops::Range<usize>) -> Vec<usize> {
+        range
             .filter(|&x| (0..img.height).any(|y| img.get(x, y) == BLACK))
             .collect()
     }
 
-    fn map(values: &[f64; 2]) -> Image {
+    /// Widest gap between consecutive inked columns: (last column before it, first after).
+    fn widest_gap(cols: &[usize]) -> (usize, usize) {
+        let i = (0..cols.len() - 1)
+            .max_by_key(|&i| cols[i + 1] - cols[i])
+            .unwrap();
+        (cols[i], cols[i + 1])
+    }
+
+    fn heat_map(values: &[f64; 2]) -> HeatMap<'_> {
         HeatMap {
             title: "t",
             x_label: "x",
@@ -270,8 +279,10 @@ mod tests {
             values,
             value_range: None,
         }
-        .render()
-        .unwrap()
+    }
+
+    fn map(values: &[f64; 2]) -> Image {
+        heat_map(values).render().unwrap()
     }
 
     /// Regression: the bar's label was drawn at the image's right edge whatever the width of
@@ -282,13 +293,10 @@ mod tests {
         let bar_right = (W - RIGHT + 54) as usize;
         for values in [[0.0, 0.2], [0.0, 1.2e6], [-3.0e-7, 1.0e-7]] {
             let img = map(&values);
-            let cols = inked_columns(&img, bar_right + 6);
+            let cols = inked_columns(&img, bar_right + 6..img.width);
             // Tick labels start at bar_right + 9; the label is the last run of inked
             // columns, after the widest gap.
-            let gap_at = (0..cols.len() - 1)
-                .max_by_key(|&i| cols[i + 1] - cols[i])
-                .unwrap();
-            let (ticks_end, label_start) = (cols[gap_at], cols[gap_at + 1]);
+            let (ticks_end, label_start) = widest_gap(&cols);
             assert!(ticks_end > bar_right + 9, "{values:?}: no tick labels");
             let gap = label_start - ticks_end - 1;
             assert!(
@@ -298,6 +306,42 @@ mod tests {
             assert!(
                 *cols.last().unwrap() < W as usize - 3,
                 "{values:?}: label off the edge"
+            );
+        }
+    }
+
+    /// Regression: the y axis label was drawn at the image's left edge whatever the width of
+    /// the tick labels, about 45 px from two-digit labels. It now sits 12 px left of the
+    /// widest tick label (plus the blank top rows of its glyphs); with labels too wide for
+    /// that it stays 4 px from the edge and clear of them.
+    #[test]
+    fn y_label_sits_beside_its_tick_labels() {
+        let values = [0.0, 1.0];
+        for (y_range, fits) in [
+            ((0.0, 17.0), true),
+            ((0.0, 2.5), true),
+            ((0.0, 1.5e-3), false),
+            ((-2.0e4, 4.0e4), false),
+        ] {
+            let img = HeatMap {
+                y_range,
+                ..heat_map(&values)
+            }
+            .render()
+            .unwrap();
+            // Left of the plot box's tick marks (x0 − 6).
+            let cols = inked_columns(&img, 0..(LEFT - 7) as usize);
+            let (label_end, ticks_start) = widest_gap(&cols);
+            assert!(cols[0] >= 4, "{y_range:?}: label off the edge");
+            let gap = ticks_start - label_end - 1;
+            let ok = if fits {
+                (12..=12 + Image::text_height(2) as usize / 2).contains(&gap)
+            } else {
+                gap >= 1
+            };
+            assert!(
+                ok,
+                "{y_range:?}: {gap} px between the y label and its tick labels"
             );
         }
     }
