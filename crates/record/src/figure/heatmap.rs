@@ -281,18 +281,14 @@ mod tests {
         }
     }
 
-    fn map(values: &[f64; 2]) -> Image {
-        heat_map(values).render().unwrap()
-    }
-
     /// Regression: the bar's label was drawn at the image's right edge whatever the width of
-    /// the tick labels, 100 px and more from short labels such as "0.05". It now sits 12 px
+    /// the tick labels, 63 px from short labels such as "0.20". It now sits 12 px
     /// right of the widest tick label (plus the blank top rows of its glyphs), inside the image.
     #[test]
     fn colorbar_label_sits_beside_its_tick_labels() {
         let bar_right = (W - RIGHT + 54) as usize;
         for values in [[0.0, 0.2], [0.0, 1.2e6], [-3.0e-7, 1.0e-7]] {
-            let img = map(&values);
+            let img = heat_map(&values).render().unwrap();
             let cols = inked_columns(&img, bar_right + 6..img.width);
             // Tick labels start at bar_right + 9; the label is the last run of inked
             // columns, after the widest gap.
