@@ -114,9 +114,11 @@ fn measure(target: usize) {
     let mut sim = Simulation::new(b.build().expect("model"));
     let nn = pos0.len();
     let upper: Vec<bool> = pos0.iter().map(|p| p[2] > 0.6 * gap).collect();
-    let mut opts = ContactOptions::default();
-    // Without edge–edge pairs: splits off their cost (bend pass, edge lists).
-    opts.edge_edge = std::env::var_os("CLEFT_BENCH_NO_EDGE_EDGE").is_none();
+    let opts = ContactOptions {
+        // Without edge–edge pairs: splits off their cost (bend pass, edge lists).
+        edge_edge: std::env::var_os("CLEFT_BENCH_NO_EDGE_EDGE").is_none(),
+        ..ContactOptions::default()
+    };
     let mut contact = SelfContact::new(nn, &tris, gap, opts).unwrap();
     contact
         .set_nodal_masses(&sim.model.node_mass, 1e-6)

@@ -2,6 +2,10 @@
 //! cleft solver. The CLI and the Python module depend on this crate only; it re-exports the
 //! crates below it so that they need nothing else.
 
+// Input checks are written `!(x > 0.0)` on purpose: the negated comparison also rejects NaN,
+// which `x <= 0.0` would let through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub use cleft_contact as contact;
 pub use cleft_geometry as geometry;
 pub use cleft_materials as materials;

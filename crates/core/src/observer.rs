@@ -111,6 +111,9 @@ impl Observer for Observers<'_> {
     fn on_step_end(&mut self, report: &StepReport) {
         self.0.iter_mut().for_each(|o| o.on_step_end(report));
     }
+    /// Asks every observer, without stopping at the first that says yes (`any` would): each
+    /// may have a stop request of its own to take note of.
+    #[allow(clippy::unnecessary_fold)]
     fn should_stop(&mut self) -> bool {
         self.0
             .iter_mut()

@@ -229,7 +229,7 @@ impl Observer for RecordObserver {
             }
         }
         if let Some(v) = &mut self.vtu
-            && self.frames % self.vtu_every as u64 == 0
+            && self.frames.is_multiple_of(self.vtu_every as u64)
         {
             // the fields only the VTU frames carry, filled only for them
             let fl = f.fields;

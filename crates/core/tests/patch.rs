@@ -87,8 +87,10 @@ fn patch_uniform_stretch_of_distorted_mesh_is_exact() {
         sim.state.x[a as usize] = map(sim.model.x0[a as usize], l1, l2, g, &rot);
     }
     sim.constraints.fix_all(&boundary, &sim.state);
-    let mut set = RelaxSettings::default();
-    set.tolerance = 1e-10;
+    let set = RelaxSettings {
+        tolerance: 1e-10,
+        ..RelaxSettings::default()
+    };
     let rep = sim
         .run_step(&Step::quasi_static("patch", 0.0, set), &mut NoObserver)
         .unwrap();

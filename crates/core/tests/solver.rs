@@ -152,9 +152,11 @@ fn rigid_body_hangs_on_two_bars_with(algorithm: cleft_core::Relaxation) {
     sim.constraints.body_mut(0).rotation[2] = cleft_core::AxisMotion::Fixed;
     sim.constraints.body_mut(0).rotation[0] = cleft_core::AxisMotion::Fixed;
     sim.add_load(Box::new(Gravity::default()), Amplitude::Constant(1.0));
-    let mut set = RelaxSettings::default();
-    set.tolerance = 1e-9;
-    set.algorithm = algorithm;
+    let set = RelaxSettings {
+        tolerance: 1e-9,
+        algorithm,
+        ..RelaxSettings::default()
+    };
     sim.run_step(&Step::quasi_static("hang", 1.0, set), &mut NoObserver)
         .unwrap_or_else(|e| panic!("{}: {e}", algorithm.name()));
     let g = 9.80665;
@@ -268,8 +270,10 @@ fn an_interrupted_step_reports_the_iterations_it_did() {
             ..Default::default()
         },
     );
-    let mut relax = RelaxSettings::default();
-    relax.tolerance = 1e-300; // never met (round-off): only the observer ends it
+    let relax = RelaxSettings {
+        tolerance: 1e-300, // never met (round-off): only the observer ends it
+        ..RelaxSettings::default()
+    };
     let quasi = Step::quasi_static("endless", 1.0, relax);
     for (step, extra) in [(explicit, 1), (quasi, 0)] {
         let mut sim = build();
@@ -371,4 +375,24 @@ fn a_capped_step_reports_the_nodes_that_hold_its_residual() {
         )
         .unwrap();
     assert!(r.converged && r.residual_hotspots.is_empty(), "{r:?}");
+}
+
+/// Regression: a quasi-static step with `frame_every = 0` panicked with a division by zero in
+/// its loop (`it % frame_every`); it is a bad parameter, reported as such before the step runs.
+#[test]
+fn a_zero_frame_interval_is_a_bad_parameter_not_a_panic() {
+    let (mut sim, _, _) = bar_with_point_mass();
+    let set = RelaxSettings {
+        frame_every: 0,
+        ..RelaxSettings::default()
+    };
+    let err = sim
+        .run_step(&Step::quasi_static("hold", 1.0, set), &mut NoObserver)
+        .unwrap_err();
+    match err {
+        CoreError::BadParameter { field, .. } => {
+            assert!(field.contains("frame_every"), "field: {field}")
+        }
+        other => panic!("expected BadParameter naming frame_every, got {other}"),
+    }
 }

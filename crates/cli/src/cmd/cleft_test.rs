@@ -329,10 +329,10 @@ pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `end-states.pvd` with two frames — the symmetric state (time 0) and the end of the test (time
-/// 1) — carrying the true meridional and hoop stress and the film strain energy density per
-/// triangle, so both end states open in ParaView whatever the recording's frame thinning kept
-/// (the difference of the two densities shows where a cleft costs strain energy).
+/// `end-states.pvd` with two frames — the symmetric state (time 0) and the end of the test
+/// (time 1) — carrying the true meridional and hoop stress and the film strain energy density
+/// per triangle, so both end states open in ParaView whatever the recording's frame thinning
+/// kept (the difference of the two densities shows where a cleft costs strain energy).
 fn write_end_states(
     test: &cleft_core::cleft_test::CleftTest,
     dir: &std::path::Path,

@@ -287,6 +287,14 @@ pub(crate) fn run(
             reason: "need duration ≥ 0, increments ≥ 1, tolerance > 0, mass_factor > 0",
         });
     }
+    // A frame every `frame_every` iterations: 0 would divide by zero in the loop.
+    if set.frame_every == 0 {
+        return Err(CoreError::BadParameter {
+            field: format!("step '{}': frame_every", step.name),
+            value: 0.0,
+            reason: "need frame_every ≥ 1 (a frame every this many iterations)",
+        });
+    }
     sim.compile_masks();
     crate::solver::contact_stage::begin_step(sim, step.contact, 1.0)?;
     sim.ws.element_time = std::time::Duration::ZERO;
@@ -357,7 +365,7 @@ pub(crate) fn run(
             } else {
                 0.0
             };
-            if it % 100 == 0 {
+            if it.is_multiple_of(100) {
                 flips = 0;
                 for (p, o) in sim.ws.prev_state.iter_mut().zip(&sim.fields.tri) {
                     if *p != o.state {
@@ -400,7 +408,7 @@ pub(crate) fn run(
                     report: Box::new(report),
                 });
             }
-            if it % set.frame_every == 0 && it > 0 {
+            if it.is_multiple_of(set.frame_every) && it > 0 {
                 frame(
                     sim,
                     obs,
@@ -411,7 +419,7 @@ pub(crate) fn run(
                     rel,
                 );
             }
-            if it % 200 == 0 {
+            if it.is_multiple_of(200) {
                 obs.on_progress(
                     total_iter + it,
                     (inc as f64 - 1.0 + (it as f64 / set.max_iterations as f64).min(0.99))
