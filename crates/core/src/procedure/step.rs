@@ -98,7 +98,7 @@ pub struct RelaxSettings {
     /// Recompute the fictitious masses every this many iterations (at a velocity reset) so they
     /// follow the geometric stiffness as tension builds up.
     pub mass_update_interval: u64,
-    /// Emit a frame every this many iterations (and at the end of each increment).
+    /// Emit a frame every this many iterations (and at the end of each increment); at least 1.
     pub frame_every: u64,
 }
 

@@ -287,7 +287,7 @@ pub(crate) fn run(
             reason: "need duration ≥ 0, increments ≥ 1, tolerance > 0, mass_factor > 0",
         });
     }
-    // A frame every `frame_every` iterations: 0 would divide by zero in the loop.
+    // A frame every `frame_every` iterations: 0 is no interval (the loop once divided by it).
     if set.frame_every == 0 {
         return Err(CoreError::BadParameter {
             field: format!("step '{}': frame_every", step.name),
