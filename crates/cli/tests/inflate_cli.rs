@@ -104,6 +104,38 @@ fn inflate_bad_input_exits_2() {
     assert_eq!(out.status.code(), Some(2));
 }
 
+/// Regression: clap's negative-number test takes no sign in an exponent, so `--gravity -1e-3`
+/// was "unexpected argument '-1'" instead of the flag's own check; and a tiny value printed
+/// hundreds of digits. Both forms now reach the check, which names the flag and shows the value
+/// in a readable form; a flag taken as the value by mistake is refused naming the option.
+#[test]
+fn negative_values_in_exponent_form_reach_the_flags_own_check() {
+    let f = test48();
+    for (args, says) in [
+        (
+            vec!["--gravity", "-1e-3"],
+            "--gravity -0.001: give a finite number >= 0",
+        ),
+        (
+            vec!["--gravity=-1e-310"],
+            "--gravity -1e-310: give a finite number >= 0",
+        ),
+        (
+            vec!["--fitting-mass", "-2.5e-1"],
+            "--fitting-mass -0.25: give a finite number >= 0",
+        ),
+        (vec!["--gradient", "--json"], "'--gradient <GRADIENT>'"),
+    ] {
+        let mut a = vec!["inflate", f.as_str()];
+        a.extend(args.iter());
+        let out = cleft(&a);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(err.len() < 300, "{args:?}: {} characters: {err}", err.len());
+    }
+}
+
 /// `cleft inflate ARGS --json`, which must succeed, as JSON.
 fn inflate_json(args: &[&str]) -> serde_json::Value {
     let mut a = vec!["inflate"];

@@ -237,6 +237,18 @@ fn field_err(
     }
 }
 
+/// A number as an error message shows it: Rust's shortest round-trip decimal, in exponent form
+/// outside `1e-4 ≤ |v| < 1e16` (plain `{}` never uses an exponent, so `-1e-310` would print
+/// over 300 digits). The design loader's messages use it, and the CLI's for its numeric flags.
+pub fn message_number(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || !a.is_finite() || (1e-4..1e16).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// Checks `lo < v < hi` (and finiteness).
 fn check_range(
     file: &str,
@@ -247,15 +259,52 @@ fn check_range(
     fix: &str,
 ) -> Result<(), DesignError> {
     if !v.is_finite() {
-        return Err(field_err(file, field, v, "must be a finite number", fix));
+        return Err(field_err(
+            file,
+            field,
+            message_number(v),
+            "must be a finite number",
+            fix,
+        ));
     }
     if !(v > lo && v < hi) {
         let problem = if hi.is_infinite() {
-            format!("must be greater than {lo}")
+            format!("must be greater than {}", message_number(lo))
         } else {
-            format!("must lie strictly between {lo} and {hi}")
+            format!(
+                "must lie strictly between {} and {}",
+                message_number(lo),
+                message_number(hi)
+            )
         };
-        return Err(field_err(file, field, v, &problem, fix));
+        return Err(field_err(file, field, message_number(v), &problem, fix));
+    }
+    Ok(())
+}
+
+/// `0 ≤ v < hi`, finite: the fields where 0 is allowed and means "none" or "off" (fitting mass,
+/// buoyancy gradient, gravity). Their lower bound is inclusive, so it cannot go through
+/// [`check_range`]'s open interval; a tiny negative bound there (`-1e-300`, as these fields once
+/// had) printed its 300 digits in the message.
+fn check_non_negative(
+    file: &str,
+    field: &str,
+    v: f64,
+    hi: f64,
+    fix: &str,
+) -> Result<(), DesignError> {
+    if !v.is_finite() {
+        return Err(field_err(
+            file,
+            field,
+            message_number(v),
+            "must be a finite number",
+            fix,
+        ));
+    }
+    if !(v >= 0.0 && v < hi) {
+        let problem = format!("must be at least 0 and less than {}", message_number(hi));
+        return Err(field_err(file, field, message_number(v), &problem, fix));
     }
     Ok(())
 }
@@ -394,11 +443,10 @@ impl Design {
             f64::INFINITY,
             "give the tendon mass per length in kg/m (positive), e.g. 0.006",
         )?;
-        check_range(
+        check_non_negative(
             file,
             "fittings.mass_kg",
             raw.fittings.mass_kg,
-            -1e-300,
             1e6,
             "give each end fitting's own mass in kg, >= 0 (0 = massless, the default)",
         )?;
@@ -411,19 +459,17 @@ impl Design {
             1e6,
             "give the differential pressure at the bottom fitting in Pa, e.g. 10",
         )?;
-        check_range(
+        check_non_negative(
             file,
             "test_load.gradient_pa_per_m",
             l.gradient_pa_per_m,
-            -1e-300,
             1e6,
             "give the specific buoyancy b >= 0 in Pa/m, e.g. 0.162 (0 for uniform pressure)",
         )?;
-        check_range(
+        check_non_negative(
             file,
             "test_load.gravity_m_s2",
             l.gravity_m_s2,
-            -1e-300,
             1e3,
             "give gravity >= 0 in m/s^2, e.g. 9.81 (0 switches it off)",
         )?;
@@ -558,7 +604,7 @@ impl Design {
                         return Err(field_err(
                             file,
                             &format!("{fs}[{i}]"),
-                            s_m[i],
+                            message_number(s_m[i]),
                             "stations must be finite and strictly increasing",
                             "sort the table by s and remove duplicates",
                         ));
@@ -567,7 +613,7 @@ impl Design {
                         return Err(field_err(
                             file,
                             &format!("{fw}[{i}]"),
-                            width_m[i],
+                            message_number(width_m[i]),
                             "widths must be positive",
                             "give the flat gore width in metres",
                         ));
@@ -578,7 +624,11 @@ impl Design {
                     return Err(field_err(
                         file,
                         &fs,
-                        format!("[{} .. {}]", s_m[0], s_m.last().unwrap()),
+                        format!(
+                            "[{} .. {}]",
+                            message_number(s_m[0]),
+                            message_number(*s_m.last().unwrap())
+                        ),
                         &format!(
                             "the table must cover the film between the fittings, s = {sb:.4} .. {st:.4} m"
                         ),
@@ -787,6 +837,48 @@ gravity_m_s2 = 9.81
                 .contains("test_load.gradient_pa_per_m")
         );
         assert!(bad("s0_m = 35.93", "s0_m = 35.93\nr_m = 13").contains("s0_m"));
+    }
+
+    /// Regression: the fields where 0 means "off" were checked as `v > -1e-300`, and a negative
+    /// value's message printed that bound with its 300 digits (and a tiny value its own: the
+    /// messages now show such numbers in exponent form).
+    #[test]
+    fn zero_is_allowed_where_it_means_off_and_a_negative_value_reads_at_least_0() {
+        for (from, to, field) in [
+            (
+                "gravity_m_s2 = 9.81",
+                "gravity_m_s2 = -9.81",
+                "test_load.gravity_m_s2",
+            ),
+            (
+                "gradient_pa_per_m = 0.162",
+                "gradient_pa_per_m = -0.162",
+                "test_load.gradient_pa_per_m",
+            ),
+            (
+                "[test_load]",
+                "[fittings]\nmass_kg = -1e-310\n[test_load]",
+                "fittings.mass_kg",
+            ),
+        ] {
+            let e = bad(from, to);
+            assert!(e.contains(field), "{e}");
+            assert!(e.contains("must be at least 0 and less than"), "{e}");
+            assert!(e.len() < 300, "{} characters: {e}", e.len());
+        }
+        assert!(
+            bad("[test_load]", "[fittings]\nmass_kg = -1e-310\n[test_load]")
+                .contains("`fittings.mass_kg` = -1e-310:")
+        );
+        for (from, to) in [
+            ("gravity_m_s2 = 9.81", "gravity_m_s2 = 0"),
+            ("gravity_m_s2 = 9.81", "gravity_m_s2 = -0.0"),
+            ("gradient_pa_per_m = 0.162", "gradient_pa_per_m = 0"),
+            ("[test_load]", "[fittings]\nmass_kg = 0\n[test_load]"),
+        ] {
+            let text = GOOD.replace(from, to);
+            assert!(Design::from_toml_str(&text, "x.toml").is_ok(), "{to}");
+        }
     }
 
     #[test]

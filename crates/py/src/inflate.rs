@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use cleft_core::geometry::design::message_number;
 use cleft_core::geometry::{Design, Resolution};
 use cleft_core::measure::{strain_energy, tendon_forces};
 use cleft_core::observer::{Frame, Observer, Observers};
@@ -79,34 +80,35 @@ pub(crate) enum LoadField {
 }
 
 /// Check an override of the design's test load against the design loader's own range for that
-/// field (geometry `Design::from_file`: `lo < v < hi`, finite).
+/// field (geometry `Design::from_file`: finite, `-1e6 < Δp_D < 1e6`, `0 ≤ b < 1e6`,
+/// `0 ≤ g < 1e3`).
 pub(crate) fn load_override(
     py: Python<'_>,
     field: &str,
     kind: LoadField,
     v: Option<f64>,
 ) -> PyResult<Option<f64>> {
-    let (lo, hi, what) = match kind {
+    let (in_range, what): (fn(f64) -> bool, &str) = match kind {
         LoadField::DpBottom => (
-            -1e6,
-            1e6,
+            |x| x > -1e6 && x < 1e6,
             "give the differential pressure at the bottom fitting in Pa, e.g. 10",
         ),
         LoadField::Gradient => (
-            -1e-300,
-            1e6,
+            |x| (0.0..1e6).contains(&x),
             "give the specific buoyancy b >= 0 in Pa/m, e.g. 0.162 (0 for uniform pressure)",
         ),
         LoadField::Gravity => (
-            -1e-300,
-            1e3,
+            |x| (0.0..1e3).contains(&x),
             "give gravity >= 0 in m/s^2, e.g. 9.81 (0 switches it off)",
         ),
     };
     match v {
-        Some(x) if !(x.is_finite() && x > lo && x < hi) => {
-            Err(errors::input(py, Some(field), None, format!("{x}: {what}")))
-        }
+        Some(x) if !(x.is_finite() && in_range(x)) => Err(errors::input(
+            py,
+            Some(field),
+            None,
+            format!("{}: {what}", message_number(x)),
+        )),
         _ => Ok(v),
     }
 }

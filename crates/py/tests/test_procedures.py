@@ -321,6 +321,31 @@ def test_inflate_bad_input_names_the_field(change, kwargs, field):
         assert ei.value.path == "<design dict>"
 
 
+@pytest.mark.parametrize(
+    "change, kwargs, field, shows",
+    [
+        (lambda d: None, {"gravity": -1e-310}, "gravity", "-1e-310"),
+        (lambda d: None, {"gradient": -1e-3}, "gradient", "-0.001"),
+        (
+            lambda d: d["test_load"].__setitem__("gravity_m_s2", -1e-310),
+            {},
+            "test_load.gravity_m_s2",
+            "must be at least 0",
+        ),
+    ],
+)
+def test_a_negative_load_override_is_refused_in_a_short_message(change, kwargs, field, shows):
+    # Regression: these fields were checked as `> -1e-300`, so a tiny negative value passed the
+    # overrides and, in a design, the message printed the bound's 300 digits.
+    d = _test48_dict()
+    change(d)
+    with pytest.raises(cleft.InputError) as ei:
+        cleft.inflate(d, **{"resolution": "12x2", **kwargs})
+    assert ei.value.field == field
+    assert shows in str(ei.value)
+    assert len(str(ei.value)) < 300, str(ei.value)
+
+
 def test_inflate_bad_design_file(tmp_path):
     with pytest.raises(cleft.InputError) as ei:
         cleft.inflate(tmp_path / "missing.toml")

@@ -107,7 +107,7 @@ pub struct CleftTestArgs {
     #[arg(long, value_enum, default_value = "held")]
     pub top_fitting: TopFittingArg,
     /// Follow-up: after the test, raise Δp_D to this value (Pa) and relax again.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub raise_to: Option<f64>,
     /// How a contact vertex's pairs with the film near it are combined: one pair per owned
     /// feature (default), or every face, edge and node within the gap with

@@ -3,15 +3,19 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use cleft_core::geometry::design::message_number;
 use cleft_core::geometry::{Design, MeshError, Resolution};
 
 use crate::error;
 
 /// A design file, its mesh resolution and overrides of its test load.
 ///
-/// The numeric flags take negative numbers as values, so that a value of the wrong sign gets
-/// the flag's own check (which names the flag and what it needs) rather than clap's "unexpected
-/// argument". `--dp-bottom` itself must be positive ([`DesignLoadArgs::apply_load`]); a state
+/// The numeric flags take any value that starts with a hyphen, so that a value of the wrong sign
+/// gets the flag's own check (which names the flag and what it needs) rather than clap's
+/// "unexpected argument". `allow_hyphen_values`, not `allow_negative_numbers`: clap's number test
+/// takes no sign in an exponent, so `--raise-to -1e-3` was "unexpected argument '-1'". A flag
+/// taken as the value by mistake (`--gravity --json`) is then not a number, and clap says so,
+/// naming the option. `--dp-bottom` itself must be positive ([`DesignLoadArgs::apply_load`]); a state
 /// below zero differential pressure is the clefting test's follow-up, `--raise-to -1`.
 #[derive(Args, Debug)]
 pub struct DesignLoadArgs {
@@ -22,19 +26,19 @@ pub struct DesignLoadArgs {
     #[arg(long, default_value = "coarse")]
     pub resolution: String,
     /// Differential pressure at the bottom fitting, Pa (default: the design's test load).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub dp_bottom: Option<f64>,
     /// Specific buoyancy b, Pa/m (default: the design's).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub gradient: Option<f64>,
     /// Gravity, m/s² (default: the design's; 0 = off).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub gravity: Option<f64>,
     /// Alternative lobe pattern of the design file.
     #[arg(long)]
     pub pattern: Option<String>,
     /// Own mass of each end fitting, kg (default: the design's `[fittings] mass_kg`, else 0).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub fitting_mass: Option<f64>,
 }
 
@@ -42,7 +46,8 @@ pub struct DesignLoadArgs {
 pub fn finite(name: &str, v: f64, nonneg: bool) -> anyhow::Result<f64> {
     if !v.is_finite() || (nonneg && v < 0.0) {
         return Err(error::input(format!(
-            "{name} {v}: give a finite number{}",
+            "{name} {}: give a finite number{}",
+            message_number(v),
             if nonneg { " >= 0" } else { "" }
         )));
     }

@@ -10,13 +10,13 @@ pub enum MaterialsCommand {
     /// a_σ, g2, ψ, ΔD, D11, E11p, E22p and the stiffness matrix, in MPa and seconds.
     Sf420 {
         /// Film temperature, K (> 0).
-        #[arg(long, allow_negative_numbers = true)]
+        #[arg(long, allow_hyphen_values = true)]
         temperature: f64,
         /// Constant stress S11,S22,T12 in MPa (machine direction first), e.g. 4.5,5.0,0.
         #[arg(long, allow_hyphen_values = true)]
         stress: String,
         /// Time under that stress, s (≥ 0).
-        #[arg(long, allow_negative_numbers = true)]
+        #[arg(long, allow_hyphen_values = true)]
         time: f64,
         /// Print one JSON object instead of a table.
         #[arg(long)]
