@@ -134,9 +134,14 @@ fn bad_run_files_exit_with_code_2_naming_the_file() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("missing.mcap"));
     let junk = dir.join("junk.mcap");
     std::fs::write(&junk, b"not an mcap file").unwrap();
-    let out = cleft().arg("inspect").arg(&junk).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("junk.mcap"));
+    // Regression: reading a file that is not MCAP said "MCAP writer failed".
+    for cmd in ["inspect", "export-vtk"] {
+        let out = cleft().arg(cmd).arg(&junk).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{cmd}: {err}");
+        assert!(err.contains("junk.mcap: not MCAP"), "{cmd}: {err}");
+        assert!(!err.contains("writer"), "{cmd}: {err}");
+    }
 }
 
 /// A run file cut short (what a `.partial` file of a run still writing, or killed, looks like):

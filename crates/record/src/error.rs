@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-/// Errors of the writers. Each variant names the offending file, field or index and says
+/// Errors of the writers and of the run-file reader. Each variant names the offending file, field or index and says
 /// what was expected, so a caller can fix its input without reading this crate.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
@@ -20,9 +20,16 @@ pub enum RecordError {
         #[source]
         source: std::io::Error,
     },
-    /// The MCAP library reported an error.
+    /// The MCAP library reported an error while writing.
     #[error("MCAP writer failed on {path}: {source}")]
     Mcap {
+        path: PathBuf,
+        #[source]
+        source: mcap::McapError,
+    },
+    /// The MCAP library could not read a run file (not MCAP, or cut off before its topology).
+    #[error("{path}: not MCAP, or cut off before the mesh it records ({source})")]
+    McapRead {
         path: PathBuf,
         #[source]
         source: mcap::McapError,

@@ -56,7 +56,7 @@ pub fn scan_run(
         path: path.to_path_buf(),
         source,
     })?;
-    let mcap_err = |source| RecordError::Mcap {
+    let mcap_err = |source| RecordError::McapRead {
         path: path.to_path_buf(),
         source,
     };

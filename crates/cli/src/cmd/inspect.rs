@@ -1,12 +1,12 @@
 //! `cleft inspect RUN.mcap` and `cleft export-vtk RUN.mcap`: what a run file holds, and its frames
 //! as a VTU series for ParaView.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::Args;
 use cleft_core::contact::count_intersections;
-use cleft_core::record::{Field, Topology, VtuSeries, scan_run};
+use cleft_core::record::{Field, RecordError, Topology, VtuSeries, scan_run};
 
 use crate::error;
 
@@ -43,17 +43,26 @@ fn check_file(path: &std::path::Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Bad input: a run file that cannot be read. The reader's file errors name the path already;
+/// the others (a message that does not decode) get it in front.
+fn unreadable(path: &Path, e: RecordError) -> anyhow::Error {
+    match e {
+        RecordError::Read { .. } | RecordError::McapRead { .. } => {
+            error::input(format!("not a readable cleft run file: {e}"))
+        }
+        _ => error::input(format!(
+            "{}: not a readable cleft run file: {e}",
+            path.display()
+        )),
+    }
+}
+
 /// Prints frame count, the energies at the end and the number of intersecting film triangle
 /// pairs in the last frame (PHYSICS.md §8: exact triangle–triangle test, pairs sharing a node
 /// excluded).
 pub fn run_inspect(a: InspectArgs) -> anyhow::Result<()> {
     check_file(&a.file)?;
-    let scan = scan_run(&a.file, |_, _| Ok(())).map_err(|e| {
-        error::input(format!(
-            "{}: not a readable cleft run file: {e}",
-            a.file.display()
-        ))
-    })?;
+    let scan = scan_run(&a.file, |_, _| Ok(())).map_err(|e| unreadable(&a.file, e))?;
     let intersections = match (&scan.topology, &scan.last_frame) {
         (Some(t), Some(f)) if f.positions.len() == t.n_nodes => {
             Some(count_intersections(&f.positions, &t.triangles))
@@ -142,12 +151,7 @@ pub fn run_export_vtk(a: ExportVtkArgs) -> anyhow::Result<()> {
         .unwrap_or_else(|| a.file.parent().map(PathBuf::from).unwrap_or_default());
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     // First pass for the topology and frame count, second pass to write.
-    let first = scan_run(&a.file, |_, _| Ok(())).map_err(|e| {
-        error::input(format!(
-            "{}: not a readable cleft run file: {e}",
-            a.file.display()
-        ))
-    })?;
+    let first = scan_run(&a.file, |_, _| Ok(())).map_err(|e| unreadable(&a.file, e))?;
     let topo = first.topology.ok_or_else(|| {
         error::input(format!(
             "{}: the run file has no /topology message",
