@@ -2,6 +2,11 @@
 //!
 //! Each subcommand lives in its own file under `cmd/`. Exit codes: 0 success, 1 a run that failed
 //! (did not converge, I/O), 2 bad input (a file or a field that is wrong, named in the message).
+//!
+//! Every numeric option is declared with `allow_hyphen_values`, so a negative value (also in
+//! exponent form, `-1e-3`, which clap's `allow_negative_numbers` does not recognise) reaches the
+//! option's parser or check, whose message names the option, instead of clap's "unexpected
+//! argument '-1'".
 
 mod cmd;
 mod error;

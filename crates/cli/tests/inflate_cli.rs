@@ -125,6 +125,7 @@ fn negative_values_in_exponent_form_reach_the_flags_own_check() {
             "--fitting-mass -0.25: give a finite number >= 0",
         ),
         (vec!["--gradient", "--json"], "'--gradient <GRADIENT>'"),
+        (vec!["--hold", "-1"], "'--hold <HOLD>'"),
     ] {
         let mut a = vec!["inflate", f.as_str()];
         a.extend(args.iter());

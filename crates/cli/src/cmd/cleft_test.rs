@@ -116,11 +116,11 @@ pub struct CleftTestArgs {
     pub contact_rule: ContactRuleArg,
     /// Iteration cap of every quasi-static step, per load increment (default 500 000);
     /// a step that reaches it is reported as not converged.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub max_iterations: Option<u64>,
     /// Iteration cap of the seeding step alone (default: the 500 000 of every quasi-static
     /// step).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub seed_max_iterations: Option<u64>,
     /// Go on with the release from the shape the seeding step reached when it misses its
     /// tolerance (the summary keeps `converged: false` and `seed_converged: false`;

@@ -39,7 +39,7 @@ pub struct InflateArgs {
     #[arg(long, value_enum, default_value = "sector")]
     pub symmetry: SymmetryArg,
     /// Constant-load restarts after the gradient step (proves convergence).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
     pub hold: usize,
     /// Relaxation algorithm of every step.
     #[arg(long, value_enum, default_value = "kinetic-damping")]

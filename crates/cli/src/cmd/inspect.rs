@@ -29,7 +29,7 @@ pub struct ExportVtkArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Write every N-th frame only (the last frame is always written).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub every: usize,
 }
 

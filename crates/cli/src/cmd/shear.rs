@@ -60,7 +60,7 @@ pub struct ShearArgs {
     #[arg(long, default_value = "b")]
     pub test: String,
     /// Pseudoelastic increments per loading ramp (SF420).
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, allow_hyphen_values = true)]
     pub increments: usize,
     /// How the pseudoelastic increments combine (SF420; no effect for one increment or the
     /// isotropic film): `separate` (default) = each increment its own pseudoelastic analysis,
@@ -72,7 +72,7 @@ pub struct ShearArgs {
     #[arg(long, value_enum, default_value = "quasi-static")]
     pub method: MethodArg,
     /// Approximate number of triangles.
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, allow_hyphen_values = true)]
     pub triangles: usize,
     /// Output folder (MCAP, VTU, force history). Nothing is written without it.
     #[arg(long)]
