@@ -137,6 +137,31 @@ fn negative_values_in_exponent_form_reach_the_flags_own_check() {
     }
 }
 
+/// Regression: `inflate` and `shear` found an `--out` they could not create only when the
+/// recorder opened it, and exited 1 ("output: …"); like `cleft-test`, they now check it first
+/// and exit 2 naming the flag.
+#[test]
+fn an_out_folder_that_cannot_be_made_is_bad_input_naming_the_flag() {
+    let dir = std::env::temp_dir().join(format!("cleft-out-file-{}", std::process::id()));
+    std::fs::write(&dir, b"a file where the folder should go").unwrap();
+    let f = test48();
+    let d = dir.to_str().unwrap();
+    for args in [
+        vec!["inflate", f.as_str(), "--resolution", "8x2", "--out", d],
+        vec!["shear", "--triangles", "200", "--out", d],
+        vec!["cleft-test", f.as_str(), "--resolution", "8x2", "--out", d],
+    ] {
+        let out = cleft(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(&format!("--out {d}: is a file")),
+            "{args:?}: {err}"
+        );
+    }
+    let _ = std::fs::remove_file(&dir);
+}
+
 /// `cleft inflate ARGS --json`, which must succeed, as JSON.
 fn inflate_json(args: &[&str]) -> serde_json::Value {
     let mut a = vec!["inflate"];

@@ -180,10 +180,7 @@ pub fn config(a: &CleftTestArgs) -> anyhow::Result<(Design, CleftTestConfig)> {
 /// Runs the command.
 pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
     let (d, cfg) = config(&a)?;
-    if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| error::input(format!("--out {}: {e}", dir.display())))?;
-    }
+    super::create_out_dir(a.out.as_deref())?;
     let mut progress = Progress::new(a.json);
     let start = match symmetric_start(&d, &cfg, &mut progress) {
         Ok(s) => s,

@@ -69,6 +69,7 @@ pub fn run(a: InflateArgs) -> anyhow::Result<()> {
     cfg.hold_steps = a.hold;
     cfg.relax.algorithm = a.relaxation.algorithm();
     cfg.contact = a.contact == OnOff::On;
+    super::create_out_dir(a.out.as_deref())?;
 
     let mut progress = Progress::new(a.json);
     let mut recorder = match &a.out {

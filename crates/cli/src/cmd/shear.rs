@@ -139,6 +139,7 @@ pub fn run(a: ShearArgs) -> anyhow::Result<()> {
             ShearConfig::sf420_with(t, a.increments, a.triangles, method, superposition)
         }
     };
+    super::create_out_dir(a.out.as_deref())?;
     let mut progress = Progress::new(a.json);
     let mut recorder = match &a.out {
         Some(dir) => {
