@@ -206,6 +206,7 @@ fn cleft_test<'py>(
             )
         })?;
     let mut obs = PyProgress::new(progress);
+    errors::out_dir(py, out.as_deref())?;
     let run = obs.detach_watching(py, |obs| run_detached(&d, &cfg, out.as_deref(), obs));
     if let Some(e) = obs.take_error() {
         return Err(e);

@@ -216,6 +216,7 @@ fn shear<'py>(
         },
     };
     let mut obs = PyProgress::new(progress);
+    errors::out_dir(py, out.as_deref())?;
     let run = obs.detach_watching(py, |obs| run_detached(&cfg, case, out.as_deref(), obs));
     if let Some(e) = obs.take_error() {
         // the callback raised, or Ctrl-C (KeyboardInterrupt): the solver stopped and the files

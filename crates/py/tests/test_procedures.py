@@ -346,6 +346,25 @@ def test_a_negative_load_override_is_refused_in_a_short_message(change, kwargs, 
     assert len(str(ei.value)) < 300, str(ei.value)
 
 
+@pytest.mark.parametrize("run", ["inflate", "shear", "cleft_test"])
+def test_an_out_folder_that_cannot_be_made_is_an_input_error_naming_out(tmp_path, run):
+    # Regression: the recorder found it only after the model was built, as a CleftError.
+    where = tmp_path / "a-file"
+    where.write_text("a file where the folder should go")
+    call = {
+        "inflate": lambda: cleft.inflate(DESIGNS / "test-48.toml", resolution="8x2", out=where),
+        "shear": lambda: cleft.shear(triangles=200, out=where),
+        "cleft_test": lambda: cleft.cleft_test(
+            DESIGNS / "test-48.toml", resolution="8x2", out=where
+        ),
+    }[run]
+    with pytest.raises(cleft.InputError) as ei:
+        call()
+    assert ei.value.field == "out"
+    assert ei.value.path == str(where)
+    assert "is a file, not a folder" in str(ei.value)
+
+
 def test_inflate_bad_design_file(tmp_path):
     with pytest.raises(cleft.InputError) as ei:
         cleft.inflate(tmp_path / "missing.toml")
