@@ -258,34 +258,13 @@ fn check_range(
     hi: f64,
     fix: &str,
 ) -> Result<(), DesignError> {
-    if !v.is_finite() {
-        return Err(field_err(
-            file,
-            field,
-            message_number(v),
-            "must be a finite number",
-            fix,
-        ));
-    }
-    if !(v > lo && v < hi) {
-        let problem = if hi.is_infinite() {
-            format!("must be greater than {}", message_number(lo))
-        } else {
-            format!(
-                "must lie strictly between {} and {}",
-                message_number(lo),
-                message_number(hi)
-            )
-        };
-        return Err(field_err(file, field, message_number(v), &problem, fix));
-    }
-    Ok(())
+    check_interval(file, field, v, (lo, false), hi, fix)
 }
 
 /// `0 ≤ v < hi`, finite: the fields where 0 is allowed and means "none" or "off" (fitting mass,
-/// buoyancy gradient, gravity). Their lower bound is inclusive, so it cannot go through
-/// [`check_range`]'s open interval; a tiny negative bound there (`-1e-300`, as these fields once
-/// had) printed its 300 digits in the message.
+/// buoyancy gradient, gravity). Their lower bound is inclusive, which [`check_range`]'s open
+/// interval cannot say; a tiny negative bound there (`-1e-300`, as these fields once had)
+/// printed its 300 digits in the message.
 fn check_non_negative(
     file: &str,
     field: &str,
@@ -293,18 +272,39 @@ fn check_non_negative(
     hi: f64,
     fix: &str,
 ) -> Result<(), DesignError> {
+    check_interval(file, field, v, (0.0, true), hi, fix)
+}
+
+/// `lo < v < hi`, or `lo ≤ v < hi` when `closed`, and finite; the message says which.
+fn check_interval(
+    file: &str,
+    field: &str,
+    v: f64,
+    (lo, closed): (f64, bool),
+    hi: f64,
+    fix: &str,
+) -> Result<(), DesignError> {
+    let shown = message_number(v);
     if !v.is_finite() {
         return Err(field_err(
             file,
             field,
-            message_number(v),
+            shown,
             "must be a finite number",
             fix,
         ));
     }
-    if !(v >= 0.0 && v < hi) {
-        let problem = format!("must be at least 0 and less than {}", message_number(hi));
-        return Err(field_err(file, field, message_number(v), &problem, fix));
+    let above = if closed { v >= lo } else { v > lo };
+    if !(above && v < hi) {
+        let open_above = hi.is_infinite();
+        let (lo, hi) = (message_number(lo), message_number(hi));
+        let problem = match (closed, open_above) {
+            (true, true) => format!("must be at least {lo}"),
+            (true, false) => format!("must be at least {lo} and less than {hi}"),
+            (false, true) => format!("must be greater than {lo}"),
+            (false, false) => format!("must lie strictly between {lo} and {hi}"),
+        };
+        return Err(field_err(file, field, shown, &problem, fix));
     }
     Ok(())
 }
