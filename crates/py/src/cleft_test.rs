@@ -145,7 +145,7 @@ fn cleft_test<'py>(
     relaxation: &str,
     out: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
-    seed_max_iterations: Option<u64>,
+    seed_max_iterations: Option<i64>,
     continue_unconverged_seed: bool,
     contact_rule: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -184,15 +184,20 @@ fn cleft_test<'py>(
             ));
         }
     };
-    if seed_max_iterations == Some(0) {
-        return Err(errors::input(
-            py,
-            Some("seed_max_iterations"),
-            None,
-            "0 is not an iteration cap; give at least 1 (or None for the default)".into(),
-        ));
-    }
-    cfg.seed_max_iterations = seed_max_iterations;
+    // Taken as a signed int, so a negative cap is this InputError rather than pyo3's
+    // OverflowError from the conversion to an unsigned one.
+    cfg.seed_max_iterations = match seed_max_iterations {
+        None => None,
+        Some(n) if n >= 1 => Some(n as u64),
+        Some(n) => {
+            return Err(errors::input(
+                py,
+                Some("seed_max_iterations"),
+                None,
+                format!("{n} is not an iteration cap; give at least 1 (or None for the default)"),
+            ));
+        }
+    };
     cfg.continue_unconverged_seed = continue_unconverged_seed;
     cfg.contact_vertex_rule =
         cleft_core::contact::VertexRule::from_name(contact_rule).ok_or_else(|| {

@@ -458,6 +458,8 @@ def test_cleft_test_vtu_shows_the_out_of_balance_force(test48_cleft):
         ({"resolution": "3x3"}, "resolution"),
         ({"top_fitting": "loose"}, "top_fitting"),
         ({"seed_max_iterations": 0}, "seed_max_iterations"),
+        # regression: a negative cap was pyo3's OverflowError, not an InputError
+        ({"seed_max_iterations": -1}, "seed_max_iterations"),
         ({"contact_rule": "nearest"}, "contact_rule"),
     ],
 )
