@@ -1,7 +1,8 @@
 //! `cleft`: the command-line door to the cleft solver.
 //!
 //! Each subcommand lives in its own file under `cmd/`. Exit codes: 0 success, 1 a run that failed
-//! (did not converge, I/O), 2 bad input (a file or a field that is wrong, named in the message).
+//! (did not converge, I/O), 2 bad input (a file or a field that is wrong, named in the message),
+//! 141 when the reader of stdout went away before the results were printed (`stdout.rs`).
 //!
 //! Every numeric option is declared with `allow_hyphen_values`, so a negative value (also in
 //! exponent form, `-1e-3`, which clap's `allow_negative_numbers` does not recognise) reaches the
@@ -11,6 +12,7 @@
 mod cmd;
 mod error;
 mod progress;
+mod stdout;
 
 use clap::{Parser, Subcommand};
 

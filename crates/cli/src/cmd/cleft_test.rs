@@ -25,6 +25,7 @@ use crate::cmd::design_load::{DesignLoadArgs, finite};
 use crate::cmd::relaxation::RelaxationArg;
 use crate::error;
 use crate::progress::Progress;
+use crate::stdout::outln;
 
 /// Solution method of the test's steps.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -247,15 +248,17 @@ pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
         std::fs::rename(&tmp, dir.join("summary.json"))?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&json)?);
+        outln!("{}", serde_json::to_string_pretty(&json)?);
     } else {
-        println!(
+        outln!(
             "{}: clefting test on {} film triangles, {:.1} s",
-            s.design, s.n_triangles, s.wall_s
+            s.design,
+            s.n_triangles,
+            s.wall_s
         );
-        println!("  V_sym               {:.3} m^3", s.v_sym_m3);
-        println!("  V_cleft             {:.3} m^3", s.v_cleft_m3);
-        println!(
+        outln!("  V_sym               {:.3} m^3", s.v_sym_m3);
+        outln!("  V_cleft             {:.3} m^3", s.v_cleft_m3);
+        outln!(
             "  CF6                 {:.4}  -> {}",
             s.cf6,
             if s.clefted {
@@ -264,22 +267,24 @@ pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
                 "deploys (CF6 <= 0.8)"
             }
         );
-        println!("  lobes ingested      {:.2}", s.lobes_ingested);
-        println!(
+        outln!("  lobes ingested      {:.2}", s.lobes_ingested);
+        outln!(
             "  at the end of the seed: lobes ingested {:.2}, intersecting pairs {}",
-            s.seed_lobes_ingested, s.seed_intersections
+            s.seed_lobes_ingested,
+            s.seed_intersections
         );
-        println!("  delta strain energy {:.3} J", s.delta_strain_energy_j);
-        println!(
+        outln!("  delta strain energy {:.3} J", s.delta_strain_energy_j);
+        outln!(
             "  delta gas potential {:.3} J (mean pressure {:.3} Pa)",
-            s.delta_gas_potential_j, s.mean_pressure_pa
+            s.delta_gas_potential_j,
+            s.mean_pressure_pa
         );
-        println!("  bottom fitting moved {:.4} m", s.bottom_fitting_shift_m);
-        println!(
+        outln!("  bottom fitting moved {:.4} m", s.bottom_fitting_shift_m);
+        outln!(
             "  tendon force away from the cleft {:.2} N",
             s.tendon_force_away_n
         );
-        println!("  intersections       {}", s.intersections);
+        outln!("  intersections       {}", s.intersections);
         // Where the clefting steps' time went (issue 5 compares the two stages).
         let clefting = s
             .steps
@@ -289,11 +294,11 @@ pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
             let (sc, sb) = st.contact.map_or((0.0, 0.0), |r| (r.time_s, r.broad_s));
             (e + st.element_force_s, c + sc, b + sb)
         });
-        println!(
+        outln!(
             "  clefting steps: element forces {elem:.1} s, contact {cont:.1} s (broad phase {broad:.1} s)"
         );
         if !s.seed_converged && s.steps.iter().any(|st| st.name.starts_with("release")) {
-            println!(
+            outln!(
                 "  the seeding step did not converge; the release went on from its shape \
                  (--continue-unconverged-seed): release {}",
                 if s.release_converged {
@@ -304,13 +309,13 @@ pub fn run(a: CleftTestArgs) -> anyhow::Result<()> {
             );
         }
         if let (Some(v), Some(p)) = (s.raised_v_m3, s.raised_dp_bottom_pa) {
-            println!(
+            outln!(
                 "  raised to {p} Pa: V = {v:.3} m^3, lobes ingested {:.2}",
                 s.raised_lobes_ingested.unwrap_or(0.0)
             );
         }
         for st in &s.steps {
-            println!(
+            outln!(
                 "  step {:<32} {:>8} iterations, residual {:.2e}, V = {:.3} m^3, {:.1} s",
                 st.name,
                 st.iterations,

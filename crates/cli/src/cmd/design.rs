@@ -2,6 +2,7 @@
 //! design file (PHYSICS.md §2, §10), plus the volume of the unstrained lobed hull.
 
 use crate::error;
+use crate::stdout::outln;
 use clap::Args;
 use cleft_core::geometry::{Design, Resolution, build_hull};
 
@@ -60,13 +61,16 @@ pub fn run(a: DesignArgs) -> anyhow::Result<()> {
             "s_fitting_m": s.s_fitting_m,
             "film_weight_N_m2": s.film_weight_n_m2,
         });
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        outln!("{}", serde_json::to_string_pretty(&j)?);
         return Ok(());
     }
     use cleft_core::geometry::criteria::{CALLADINE_LIMIT, CF5_LIMIT, FARLEY_CF_LIMIT};
-    println!(
+    outln!(
         "{} ({} lobes, pattern {} [{}])",
-        s.name, s.lobes, s.pattern, s.pattern_name
+        s.name,
+        s.lobes,
+        s.pattern,
+        s.pattern_name
     );
     let rows: [(&str, f64, &str); 12] = [
         ("S0 (tendon length)", s.s0_m, "m"),
@@ -83,16 +87,16 @@ pub fn run(a: DesignArgs) -> anyhow::Result<()> {
         ("film weight rho g t", s.film_weight_n_m2, "N/m^2"),
     ];
     for (name, v, unit) in rows {
-        println!("  {name:<28} {v:>12.4} {unit}");
+        outln!("  {name:<28} {v:>12.4} {unit}");
     }
     let verdict = |b: bool, yes: &str, no: &str| if b { yes.to_string() } else { no.to_string() };
-    println!(
+    outln!(
         "  {:<28} {:>12.3}   ({} {CALLADINE_LIMIT})",
         "Calladine n a^2.5",
         s.calladine,
         verdict(s.calladine > CALLADINE_LIMIT, "may cleft: >", "stable: <=")
     );
-    println!(
+    outln!(
         "  {:<28} {:>12.3}   ({} {FARLEY_CF_LIMIT})",
         "Farley CF",
         s.farley_cf,
@@ -102,8 +106,8 @@ pub fn run(a: DesignArgs) -> anyhow::Result<()> {
             "may cleft: <"
         )
     );
-    println!("  {:<28} {:>12.5}", "Farley Sigma_F", s.farley_sigma_f);
-    println!(
+    outln!("  {:<28} {:>12.5}", "Farley Sigma_F", s.farley_sigma_f);
+    outln!(
         "  {:<28} {:>12.3}   ({} {CF5_LIMIT})",
         "CF5 = CF/Sigma_F",
         s.farley_cf5,

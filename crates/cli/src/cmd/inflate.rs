@@ -19,6 +19,7 @@ use crate::cmd::cleft_test::OnOff;
 use crate::cmd::design_load::DesignLoadArgs;
 use crate::cmd::relaxation::RelaxationArg;
 use crate::progress::Progress;
+use crate::stdout::outln;
 
 /// Which part of the hull to solve.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -136,9 +137,9 @@ pub fn run(a: InflateArgs) -> anyhow::Result<()> {
     if a.json {
         // the same summary as the Python `cleft.inflate(...).summary` (core `summary_json`)
         let j = inf.summary_json(&cfg, &hull_energy);
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        outln!("{}", serde_json::to_string_pretty(&j)?);
     } else {
-        println!(
+        outln!(
             "{} inflated ({:?}, {}x{}, {} film triangles of the hull, {} solved), {:.2} s",
             s.design,
             symmetry,
@@ -148,24 +149,26 @@ pub fn run(a: InflateArgs) -> anyhow::Result<()> {
             s.n_triangles_solved,
             s.wall_s
         );
-        println!("  volume              {:.2} m^3", s.shape.volume_m3);
-        println!(
+        outln!("  volume              {:.2} m^3", s.shape.volume_m3);
+        outln!(
             "  strain energy       {:.3} J (film {:.3}, tendons {:.3})",
-            s.strain.total_j, s.strain.film_j, s.strain.tendon_j
+            s.strain.total_j,
+            s.strain.film_j,
+            s.strain.tendon_j
         );
-        println!(
+        outln!(
             "  height              {:.3} m (fitting to fitting)",
             s.shape.height_m
         );
-        println!("  largest radius      {:.3} m", s.shape.max_radius_m);
-        println!("  tendon force, eq.   {:.2} N", s.equator_tendon_force_n);
-        println!(
+        outln!("  largest radius      {:.3} m", s.shape.max_radius_m);
+        outln!("  tendon force, eq.   {:.2} N", s.equator_tendon_force_n);
+        outln!(
             "  intersections       {} (film triangle pairs of the hull; contact {})",
             s.intersections,
             if s.contact { "on" } else { "off" }
         );
         for st in &s.steps {
-            println!(
+            outln!(
                 "  step {:<22} {:>8} iterations, residual {:.2e}, V = {:.2} m^3",
                 st.name,
                 st.iterations,

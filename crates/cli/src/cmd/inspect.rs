@@ -9,6 +9,7 @@ use cleft_core::contact::count_intersections;
 use cleft_core::record::{Field, RecordError, Topology, VtuSeries, scan_run};
 
 use crate::error;
+use crate::stdout::outln;
 
 /// Arguments of `cleft inspect`.
 #[derive(Args, Debug)]
@@ -90,11 +91,11 @@ pub fn run_inspect(a: InspectArgs) -> anyhow::Result<()> {
         "summary": summary,
     });
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        outln!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
-    println!("run file      {}", a.file.display());
-    println!(
+    outln!("run file      {}", a.file.display());
+    outln!(
         "complete      {}",
         if scan.complete() {
             "yes"
@@ -105,30 +106,30 @@ pub fn run_inspect(a: InspectArgs) -> anyhow::Result<()> {
         }
     );
     if let Some(t) = &scan.topology {
-        println!(
+        outln!(
             "mesh          {} nodes, {} film triangles, {} bars",
             t.n_nodes,
             t.triangles.len(),
             t.bars.len()
         );
     }
-    println!("frames        {}", scan.n_frames);
+    outln!("frames        {}", scan.n_frames);
     if let Some(f) = &scan.last_frame {
-        println!("last frame    step {}, t = {:.6e} s", f.step, f.time);
+        outln!("last frame    step {}, t = {:.6e} s", f.step, f.time);
     }
     if let Some(serde_json::Value::Object(e)) = &scan.last_energies {
-        println!("energies at the end (J):");
+        outln!("energies at the end (J):");
         for (k, v) in e {
             if k != "time" && k != "step" {
-                println!("  {k:<14}{}", v);
+                outln!("  {k:<14}{}", v);
             }
         }
     }
     match intersections {
         Some(n) => {
-            println!("intersections {n} (intersecting pairs of film triangles in the last frame)")
+            outln!("intersections {n} (intersecting pairs of film triangles in the last frame)")
         }
-        None => println!("intersections n/a (no frame or topology recorded)"),
+        None => outln!("intersections n/a (no frame or topology recorded)"),
     }
     Ok(())
 }
@@ -187,6 +188,6 @@ pub fn run_export_vtk(a: ExportVtkArgs) -> anyhow::Result<()> {
         Ok(())
     })?;
     let pvd = series.finish()?;
-    println!("wrote {written} frames: {}", pvd.display());
+    outln!("wrote {written} frames: {}", pvd.display());
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `cleft materials ...`: evaluate a material law at one state (for checking and for tables).
 
 use crate::error;
+use crate::stdout::outln;
 use clap::Subcommand;
 use cleft_core::materials::{Sf420Report, sf420_pseudoelastic};
 
@@ -45,7 +46,7 @@ pub fn run(c: MaterialsCommand) -> anyhow::Result<()> {
             let s = parse_stress(&stress)?;
             let r = sf420_pseudoelastic(temperature, s, time);
             if json {
-                println!("{}", serde_json::to_string_pretty(&report_json(&r))?);
+                outln!("{}", serde_json::to_string_pretty(&report_json(&r))?);
             } else {
                 print_table(temperature, &s, time, &r);
             }
@@ -95,10 +96,12 @@ fn report_json(r: &Sf420Report) -> serde_json::Value {
 }
 
 fn print_table(temperature: f64, s: &[f64; 3], time: f64, r: &Sf420Report) {
-    println!("StratoFilm 420, pseudoelastic, constant stress (PHYSICS.md §4.5)");
-    println!(
+    outln!("StratoFilm 420, pseudoelastic, constant stress (PHYSICS.md §4.5)");
+    outln!(
         "  T = {temperature} K, σ = ({}, {}, {}) MPa, t = {time} s",
-        s[0], s[1], s[2]
+        s[0],
+        s[1],
+        s[2]
     );
     let rows: [(&str, f64, &str); 11] = [
         ("σ_eff", r.sigma_eff, "MPa"),
@@ -115,13 +118,13 @@ fn print_table(temperature: f64, s: &[f64; 3], time: f64, r: &Sf420Report) {
     ];
     for (name, v, unit) in rows {
         if v != 0.0 && v.abs() < 0.1 {
-            println!("  {name:<20} {v:>14.6e} {unit}");
+            outln!("  {name:<20} {v:>14.6e} {unit}");
         } else {
-            println!("  {name:<20} {v:>14.6} {unit}");
+            outln!("  {name:<20} {v:>14.6} {unit}");
         }
     }
-    println!("  stiffness [D]⁻¹, MPa:");
+    outln!("  stiffness [D]⁻¹, MPa:");
     for row in &r.stiffness_mpa {
-        println!("    {:>12.4} {:>12.4} {:>12.4}", row[0], row[1], row[2]);
+        outln!("    {:>12.4} {:>12.4} {:>12.4}", row[0], row[1], row[2]);
     }
 }

@@ -18,6 +18,7 @@ use cleft_core::summary::ShearCase;
 
 use crate::error;
 use crate::progress::Progress;
+use crate::stdout::outln;
 
 /// Film material of the shear test.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -205,30 +206,37 @@ pub fn run(a: ShearArgs) -> anyhow::Result<()> {
                 SuperpositionArg::Coupled => "coupled",
             });
         }
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        outln!("{}", serde_json::to_string_pretty(&j)?);
     } else {
-        println!(
+        outln!(
             "shear ({:?}, {:?}), {} triangles, {:.2} s",
-            a.material, a.method, r.n_triangles, r.wall_s
+            a.material,
+            a.method,
+            r.n_triangles,
+            r.wall_s
         );
-        println!(
+        outln!(
             "  sigma1 mid-line     {:.4} MPa (PK2){}",
             r.sigma1_mid / 1e6,
             exact.map(|e| format!(", exact {e:.3}")).unwrap_or_default()
         );
-        println!("  sigma2 min          {:.3e} MPa", r.sigma2_min / 1e6);
-        println!(
+        outln!("  sigma2 min          {:.3e} MPa", r.sigma2_min / 1e6);
+        outln!(
             "  wrinkle angle mid   {:.2}°  (mean over wrinkled {:.2}°)",
-            r.wrinkle_angle_mid_deg, r.wrinkle_angle_mean_deg
+            r.wrinkle_angle_mid_deg,
+            r.wrinkle_angle_mean_deg
         );
-        println!("  strain energy       {:.3} mJ", r.strain_energy * 1e3);
-        println!(
+        outln!("  strain energy       {:.3} mJ", r.strain_energy * 1e3);
+        outln!(
             "  shear force         {:.4} N (end of ramp {:.4} N)",
-            r.shear_force, r.shear_force_end_of_ramp
+            r.shear_force,
+            r.shear_force_end_of_ramp
         );
-        println!(
+        outln!(
             "  taut/wrinkled/slack {}/{}/{}",
-            r.n_taut, r.n_wrinkled, r.n_slack
+            r.n_taut,
+            r.n_wrinkled,
+            r.n_slack
         );
     }
     Ok(())
