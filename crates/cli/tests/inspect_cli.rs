@@ -144,6 +144,31 @@ fn bad_run_files_exit_with_code_2_naming_the_file() {
     }
 }
 
+/// Regression: `export-vtk --out` onto a file exited 1 ("cannot create …: File exists"); an
+/// output folder that cannot be made is bad input naming `--out`, as in the other commands.
+#[test]
+fn export_vtk_onto_a_file_is_bad_input_naming_out() {
+    let tmp = tmpdir("vtk-file");
+    let dir = tmp.path();
+    let run = dir.join("run.mcap");
+    write_two_triangles(&run, false, 2);
+    let where_ = dir.join("a-file");
+    std::fs::write(&where_, b"not a folder").unwrap();
+    let out = cleft()
+        .arg("export-vtk")
+        .arg(&run)
+        .arg("--out")
+        .arg(&where_)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(&format!("--out {}: is a file", where_.display())),
+        "{err}"
+    );
+}
+
 /// A run file cut short (what a `.partial` file of a run still writing, or killed, looks like):
 /// `inspect` reads it as far as it is intact, says so, and still counts the intersections of
 /// the last intact frame.

@@ -3,7 +3,6 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
 use clap::Args;
 use cleft_core::contact::count_intersections;
 use cleft_core::record::{Field, RecordError, Topology, VtuSeries, scan_run};
@@ -150,7 +149,8 @@ pub fn run_export_vtk(a: ExportVtkArgs) -> anyhow::Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| a.file.parent().map(PathBuf::from).unwrap_or_default());
-    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    // (without --out, the run file's own folder, which exists)
+    super::create_out_dir(Some(&out))?;
     // First pass for the topology and frame count, second pass to write.
     let first = scan_run(&a.file, |_, _| Ok(())).map_err(|e| unreadable(&a.file, e))?;
     let topo = first.topology.ok_or_else(|| {
