@@ -140,10 +140,11 @@ pub enum CoreError {
     /// Writing output failed.
     #[error("output: {0}")]
     Output(String),
-    /// Reading input data failed.
+    /// Input the user named is unusable: a file that cannot be read, or an output folder that
+    /// cannot be made.
     #[error("{file}: {message}")]
     Input {
-        /// The file.
+        /// The file or folder.
         file: String,
         /// What is wrong (names the field / line).
         message: String,

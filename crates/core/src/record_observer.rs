@@ -84,11 +84,29 @@ fn out_err(e: record::RecordError) -> CoreError {
     CoreError::Output(e.to_string())
 }
 
+/// Makes a run's output folder (and its parents). A folder that cannot be made is the user's
+/// input at fault, [`CoreError::Input`] naming the folder (a file in its place says so), so the
+/// CLI exits 2 and Python raises `InputError`; both call this before a run starts, and
+/// [`RecordObserver::create`] calls it too.
+pub fn create_out_dir(dir: &Path) -> Result<()> {
+    let problem = if dir.exists() && !dir.is_dir() {
+        Some("is a file, not a folder (give a folder for the run's files)".to_string())
+    } else {
+        std::fs::create_dir_all(dir).err().map(|e| e.to_string())
+    };
+    match problem {
+        None => Ok(()),
+        Some(message) => Err(CoreError::Input {
+            file: dir.display().to_string(),
+            message,
+        }),
+    }
+}
+
 impl RecordObserver {
     /// Create the files `dir/base.mcap` and `dir/base_*.vtu`, `dir/base.pvd`.
     pub fn create(dir: &Path, base: &str, model: &Model, opts: RecordOptions) -> Result<Self> {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CoreError::Output(format!("{}: {e}", dir.display())))?;
+        create_out_dir(dir)?;
         let bars = model.bars.nodes.clone();
         let topo = Topology {
             n_nodes: model.n_nodes(),

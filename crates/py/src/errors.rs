@@ -68,20 +68,16 @@ pub fn input_named(
     e
 }
 
-/// Creates the `out` folder before a run starts, so a folder that cannot be made is an
-/// `InputError` naming `out` and the path (as the CLI exits 2 naming `--out`), not a
-/// `CleftError` from the recorder after the model was built.
+/// The `out` folder made before a run starts (core `create_out_dir`), so one that cannot be
+/// made is an `InputError` naming `out` and the folder (as the CLI exits 2 naming `--out`), not
+/// a `CleftError` from the recorder after the model was built.
 pub fn out_dir(py: Python<'_>, out: Option<&std::path::Path>) -> PyResult<()> {
-    let Some(dir) = out else { return Ok(()) };
-    let shown = dir.display().to_string();
-    let why = if dir.exists() && !dir.is_dir() {
-        Some("is a file, not a folder (give a folder for the run's files)".to_string())
-    } else {
-        std::fs::create_dir_all(dir).err().map(|e| e.to_string())
-    };
-    match why {
-        None => Ok(()),
-        Some(why) => Err(input(py, Some("out"), Some(&shown), why)),
+    match out.map(cleft_core::record_observer::create_out_dir) {
+        Some(Err(CoreError::Input { file, message })) => {
+            Err(input(py, Some("out"), Some(&file), message))
+        }
+        Some(Err(e)) => Err(core(py, e)),
+        _ => Ok(()),
     }
 }
 

@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
-/// Errors of the writers and of the run-file reader. Each variant names the offending file, field or index and says
-/// what was expected, so a caller can fix its input without reading this crate.
+/// Errors of the writers and of the run-file reader. Each variant names the offending file, field
+/// or index and says what was expected, so a caller can fix its input without reading this crate.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
     /// The file system refused a create, write or rename.

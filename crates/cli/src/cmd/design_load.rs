@@ -15,8 +15,8 @@ use crate::error;
 /// "unexpected argument". `allow_hyphen_values`, not `allow_negative_numbers`: clap's number test
 /// takes no sign in an exponent, so `--raise-to -1e-3` was "unexpected argument '-1'". A flag
 /// taken as the value by mistake (`--gravity --json`) is then not a number, and clap says so,
-/// naming the option. `--dp-bottom` itself must be positive ([`DesignLoadArgs::apply_load`]); a state
-/// below zero differential pressure is the clefting test's follow-up, `--raise-to -1`.
+/// naming the option. `--dp-bottom` itself must be positive ([`DesignLoadArgs::apply_load`]); a
+/// state below zero differential pressure is the clefting test's follow-up, `--raise-to -1`.
 #[derive(Args, Debug)]
 pub struct DesignLoadArgs {
     /// Design file (TOML), e.g. data/designs/nasa-b1.toml.

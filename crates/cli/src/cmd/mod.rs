@@ -10,18 +10,12 @@ pub mod shear;
 
 use std::path::Path;
 
-/// Creates the `--out` folder (and its parents) before a run starts, so a folder that cannot be
+/// The `--out` folder made before a run starts (core `create_out_dir`), so one that cannot be
 /// made is bad input named as the flag (exit 2), not an I/O failure after the model was built.
 pub fn create_out_dir(dir: Option<&Path>) -> anyhow::Result<()> {
-    if let Some(dir) = dir {
-        if dir.exists() && !dir.is_dir() {
-            return Err(crate::error::input(format!(
-                "--out {}: is a file, not a folder (give a folder for the run's files)",
-                dir.display()
-            )));
-        }
-        std::fs::create_dir_all(dir)
-            .map_err(|e| crate::error::input(format!("--out {}: {e}", dir.display())))?;
+    match dir {
+        Some(dir) => cleft_core::record_observer::create_out_dir(dir)
+            .map_err(|e| crate::error::input(format!("--out {e}"))),
+        None => Ok(()),
     }
-    Ok(())
 }
