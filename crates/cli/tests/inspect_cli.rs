@@ -54,6 +54,17 @@ fn cleft() -> Command {
     Command::new(env!("CARGO_BIN_EXE_cleft"))
 }
 
+/// `cleft export-vtk RUN --out DIR`.
+fn export_vtk(run: &Path, out: &Path) -> std::process::Output {
+    cleft()
+        .arg("export-vtk")
+        .arg(run)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
 fn inspect_json(path: &Path) -> serde_json::Value {
     let out = cleft()
         .args(["inspect", "--json"])
@@ -97,13 +108,7 @@ fn export_vtk_writes_every_frame_and_a_pvd() {
     let run = dir.join("run.mcap");
     write_two_triangles(&run, false, 4);
     let out_dir = dir.join("vtk");
-    let out = cleft()
-        .arg("export-vtk")
-        .arg(&run)
-        .arg("--out")
-        .arg(&out_dir)
-        .output()
-        .unwrap();
+    let out = export_vtk(&run, &out_dir);
     assert!(
         out.status.success(),
         "{}",
@@ -154,13 +159,7 @@ fn export_vtk_onto_a_file_is_bad_input_naming_out() {
     write_two_triangles(&run, false, 2);
     let where_ = dir.join("a-file");
     std::fs::write(&where_, b"not a folder").unwrap();
-    let out = cleft()
-        .arg("export-vtk")
-        .arg(&run)
-        .arg("--out")
-        .arg(&where_)
-        .output()
-        .unwrap();
+    let out = export_vtk(&run, &where_);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
