@@ -174,3 +174,34 @@ def test_snapshot_3d(tmp_path):
     save(fig, tmp_path, "snapshot.png")
     with pytest.raises(InputError, match="per triangle"):
         cp.snapshot_3d(pos, tri, np.zeros(5))
+
+
+def test_snapshot_3d_colours_wrinkle_states_by_name():
+    import cleft
+    from matplotlib.colors import to_rgba
+
+    pos, tri = cylinder()
+    states = np.zeros(len(tri), dtype=np.int8)
+    states[:10] = 1
+    states[10:13] = 2
+    states[13] = -1  # not recorded in this frame
+    fig = cp.snapshot_3d(pos, tri, states, label="state", categories=cleft.STATE_NAMES)
+    ax = fig.axes[0]
+    assert len(fig.axes) == 1  # a legend, no colour bar
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend == ["code -1 (1)", "taut (%d)" % (len(tri) - 14), "wrinkled (10)", "slack (3)"]
+    fig.canvas.draw()  # the drawn faces are depth-sorted: compare colour counts
+    face = ax.collections[0].get_facecolor()
+    tab10 = plt.get_cmap("tab10").colors
+
+    def count(rgba):
+        return int(np.all(np.isclose(face, rgba), axis=1).sum())
+
+    assert count(to_rgba(tab10[0])) == len(tri) - 14  # taut
+    assert count(to_rgba(tab10[1])) == 10  # wrinkled
+    assert count(to_rgba(tab10[2])) == 3  # slack
+    assert count((0.6, 0.6, 0.6, 1.0)) == 1  # a code the mapping does not name: grey
+    with pytest.raises(InputError, match="one per triangle"):
+        cp.snapshot_3d(pos, tri, np.zeros(len(pos), dtype=np.int8), categories=cleft.STATE_NAMES)
+    with pytest.raises(InputError, match="whole-number"):
+        cp.snapshot_3d(pos, tri, np.full(len(tri), 0.5), categories=cleft.STATE_NAMES)

@@ -4,7 +4,8 @@
 * :func:`theta_z_map` — the hull unwrapped into the (θ, z) plane, coloured by a nodal or element
   field: the picture of a cleft (the ingested lobes show as a band where the field changes).
 * :func:`shear_curves` — shear force against displacement and against time.
-* :func:`snapshot_3d` — a 3-D view of one frame, triangles coloured by a field.
+* :func:`snapshot_3d` — a 3-D view of one frame, triangles coloured by a field or by named
+  codes such as the wrinkle states (``categories=cleft.STATE_NAMES``).
 
 The functions take numpy arrays (as returned by :func:`cleft.read_run`), so they work on any
 source of data. matplotlib is imported lazily; choose the backend as usual (``Agg`` for files).
@@ -322,6 +323,7 @@ def snapshot_3d(
     elev: float = 15.0,
     azim: float = -60.0,
     edgecolor: Optional[str] = None,
+    categories: Optional[Mapping[int, str]] = None,
     ax: Any = None,
 ):
     """A 3-D view of one frame: the film triangles as a ``Poly3DCollection``.
@@ -329,6 +331,12 @@ def snapshot_3d(
     ``values`` (optional) colours the triangles: one per triangle, or one per node (averaged over
     each triangle's corners); without it the hull is drawn in one colour. The axes have equal
     scale in x, y, z (a balloon must look like a balloon).
+
+    ``categories`` makes ``values`` integer codes, one per triangle, drawn in one colour each with
+    a legend of their names instead of a colour bar: ``categories=cleft.STATE_NAMES`` shows the
+    wrinkle states of ``Run.states`` as taut / wrinkled / slack (a continuous colour bar would
+    suggest states between them). A code the mapping does not name (``-1``: not recorded in that
+    frame) is drawn grey and listed by its number.
     """
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
@@ -343,7 +351,9 @@ def snapshot_3d(
     poly = Poly3DCollection(x[tri], linewidths=0.3)
     ax.add_collection3d(poly)
     poly.set_edgecolor(edgecolor or "face")
-    if values is not None:
+    if values is not None and categories is not None:
+        _colour_by_category(fig, ax, poly, values, categories, len(tri), label)
+    elif values is not None:
         v = np.asarray(values, dtype=float).ravel()
         if len(v) == len(x) and len(v) != len(tri):
             v = v[tri].mean(axis=1)
@@ -370,3 +380,31 @@ def snapshot_3d(
     ax.view_init(elev=elev, azim=azim)
     ax.set_title(title if title is not None else f"Snapshot coloured by {label}" if values is not None else "Snapshot")
     return fig
+
+
+def _colour_by_category(
+    fig: Any, ax: Any, poly: Any, values: ArrayLike, categories: Mapping[int, str], n_tri: int, label: str
+) -> None:
+    """Face colours of :func:`snapshot_3d` from integer codes (one per triangle) and a legend
+    naming the codes present: named codes in the "tab10" colours in the mapping's order, others
+    grey."""
+    from matplotlib.patches import Patch
+
+    raw = np.asarray(values).ravel()
+    if len(raw) != n_tri:
+        raise InputError(f"has {len(raw)} codes; categories need one per triangle ({n_tri})", field="values")
+    if raw.size and not np.all(np.isfinite(raw.astype(float)) & (raw.astype(float) == np.round(raw.astype(float)))):
+        raise InputError("must be whole-number codes when categories are given", field="values")
+    codes = raw.astype(np.int64)
+    palette = _plt().get_cmap("tab10").colors
+    colour = {int(c): palette[k % len(palette)] for k, c in enumerate(categories)}
+    present = [int(c) for c in np.unique(codes)]
+    face = np.empty((n_tri, 4))
+    handles = []
+    for c in present:
+        rgba = (*colour.get(c, (0.6, 0.6, 0.6)), 1.0)
+        face[codes == c] = rgba
+        name = categories.get(c, f"code {c}")
+        handles.append(Patch(facecolor=rgba, label=f"{name} ({int((codes == c).sum())})"))
+    poly.set_facecolor(face)
+    ax.legend(handles=handles, title=label, loc="upper left")
