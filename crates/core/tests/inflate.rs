@@ -255,3 +255,41 @@ fn the_fused_gas_pressure_gives_the_bits_of_the_pressure_loads_own_path() {
         }
     }
 }
+
+#[test]
+fn tendon_stations_run_bar_midpoint_by_midpoint_over_the_taylor_arc_between_the_rims() {
+    // The x axis of the tendon-force figure: each bar's middle, in unstressed length from the
+    // tendon's bottom end. Independent figure: the tendon runs along the Taylor curve between
+    // the fitting rims, so its bars (chords of that arc) add up to just under the arc length:
+    // m chords of an arc turning through Θ fall short by about (Θ/m)²/24, 0.6% for Θ = π and
+    // the 8 bars here (0.78% measured: the Taylor curve bends most at the equator).
+    let d = test48();
+    let cfg = InflateConfig::for_design(&d, Resolution::new(8, 2).unwrap(), Symmetry::FullHull);
+    let (balloon, sim, _) = prepare(&d, &cfg).unwrap();
+    let stations = cleft_core::measure::tendon_stations(&balloon);
+    let forces = cleft_core::measure::tendon_forces(&balloon, &sim);
+    assert_eq!(stations.len(), d.lobes);
+    let (sb, st) = d.film_range();
+    let arc = st - sb;
+    for (seam, s) in stations.iter().enumerate() {
+        assert_eq!(s.len(), forces[seam].len(), "seam {seam}");
+        let l0: Vec<f64> = (balloon.model.bars.l0.iter().zip(&balloon.mesh.bar_seam))
+            .filter(|(_, k)| **k == seam as u32)
+            .map(|(l, _)| *l)
+            .collect();
+        let mut before = 0.0;
+        for (k, (&sk, &lk)) in s.iter().zip(&l0).enumerate() {
+            assert!(
+                (sk - (before + lk / 2.0)).abs() < 1e-12,
+                "seam {seam} bar {k}"
+            );
+            before += lk;
+        }
+        let total = s[s.len() - 1] + l0[l0.len() - 1] / 2.0;
+        let short = (arc - total) / arc;
+        assert!(
+            (0.0..1e-2).contains(&short),
+            "seam {seam}: bars {total} m, Taylor arc between the rims {arc} m"
+        );
+    }
+}

@@ -117,9 +117,9 @@ fn run_detached(
     })
 }
 
-fn tendon_list<'py>(py: Python<'py>, forces: Vec<Vec<f64>>) -> PyResult<Bound<'py, PyList>> {
+fn tendon_list<'py>(py: Python<'py>, per_seam: Vec<Vec<f64>>) -> PyResult<Bound<'py, PyList>> {
     let l = PyList::empty(py);
-    for f in forces {
+    for f in per_seam {
         l.append(vector(py, f))?;
     }
     Ok(l)
@@ -240,6 +240,7 @@ fn cleft_test<'py>(
         "symmetric_tendon_forces",
         tendon_list(py, f.tendon_force_sym)?,
     )?;
+    r.set_item("tendon_stations", tendon_list(py, f.tendon_station_m)?)?;
     r.set_item("cleft_seam", f.cleft_seam)?;
     r.set_item("away_seam", f.away_seam)?;
     let h: Vec<[f64; 3]> = f

@@ -402,7 +402,10 @@ def test_cleft_test_volumes_and_cf6_from_the_arrays(test48_cleft):
     assert np.allclose(r_sym, np.hypot(r.symmetric_positions[:, 0], r.symmetric_positions[:, 1]), rtol=0, atol=1e-3 * r_sym.max())
     assert r.dz.shape == r.dr.shape == r.dtheta.shape == (r.positions.shape[0],)
     assert np.all(np.abs(r.dtheta) <= np.pi)
-    assert len(r.tendon_forces) == len(r.symmetric_tendon_forces) == 48
+    assert len(r.tendon_forces) == len(r.symmetric_tendon_forces) == len(r.tendon_stations) == 48
+    # each bar's place along its tendon: increasing, within the design's tendon length s0 = 6 m
+    for st, f in zip(r.tendon_stations, r.tendon_forces):
+        assert st.shape == f.shape and st[0] > 0 and np.all(np.diff(st) > 0) and st[-1] < 6.0
     assert r.energy_history.shape[1] == 3 and np.all(np.diff(r.energy_history[:, 0]) >= 0)
     # one entry per clefting step (the summary's steps less the symmetric start), in order
     clefting = [st["name"] for st in s["steps"] if not st["name"].startswith("symmetric")]

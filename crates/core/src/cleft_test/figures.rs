@@ -1,7 +1,8 @@
 //! PNG figures of a clefting test: unwrapped θ–z maps (θ and z of each material point in the
 //! symmetric state, so the surface is unrolled the same way for every run) of the meridional
 //! and hoop true stress, of the film strain energy density and of `Δr` at the end, the tendon
-//! forces along the cleft seam and the seam opposite it, and the energy history of the test
+//! forces along the cleft seam and the seam opposite it (against the unstressed length along the
+//! tendon, [`tendon_stations`](crate::measure::tendon_stations)), and the energy history of the test
 //! (strain energy against iteration, one line per step from the symmetric state on).
 
 use std::path::{Path, PathBuf};
@@ -126,31 +127,21 @@ pub fn write_figures(t: &CleftTest, dir: &Path) -> Result<Vec<PathBuf>> {
         &f.displacement.dr,
     )?;
 
-    let station = |n: usize| -> Vec<f64> { (0..n).map(|i| i as f64).collect() };
-    let cleft = f
-        .tendon_force_cleft
-        .get(f.cleft_seam)
-        .cloned()
-        .unwrap_or_default();
-    let away = f
-        .tendon_force_cleft
-        .get(f.away_seam)
-        .cloned()
-        .unwrap_or_default();
-    let sym = f
-        .tendon_force_sym
-        .get(f.cleft_seam)
-        .cloned()
-        .unwrap_or_default();
-    let (xc, xa, xs) = (
-        station(cleft.len()),
-        station(away.len()),
-        station(sym.len()),
-    );
+    // x: where each bar sits along its tendon (unstressed length from the bottom end, the same
+    // material coordinate in both states), so the axis reads in metres at any resolution.
+    let seam = |forces: &[Vec<f64>], k: usize| -> (Vec<f64>, Vec<f64>) {
+        let y = forces.get(k).cloned().unwrap_or_default();
+        let x = f.tendon_station_m.get(k).cloned().unwrap_or_default();
+        let n = x.len().min(y.len());
+        (x[..n].to_vec(), y[..n].to_vec())
+    };
+    let (xc, cleft) = seam(&f.tendon_force_cleft, f.cleft_seam);
+    let (xa, away) = seam(&f.tendon_force_cleft, f.away_seam);
+    let (xs, sym) = seam(&f.tendon_force_sym, f.cleft_seam);
     let path = dir.join("tendon_forces.png");
     LinePlot {
         title: "Tendon force, bottom to top",
-        x_label: "bar along the tendon",
+        x_label: "unstressed length along the tendon from the bottom fitting (m)",
         y_label: "force (N)",
         series: &[
             Series {

@@ -48,6 +48,7 @@ use crate::geometry::{Design, Resolution};
 use crate::loads::HydrostaticPressure;
 use crate::measure::{
     counted_once_volume, shape, strain_energy, strain_energy_density, stress_fields, tendon_forces,
+    tendon_stations,
 };
 use crate::observer::Observer;
 use crate::procedure::inflate::{InflateConfig, Symmetry, inflate};
@@ -327,6 +328,9 @@ pub struct CleftFields {
     pub tendon_force_cleft: Vec<Vec<f64>>,
     /// Tendon force per seam in the symmetric state, N.
     pub tendon_force_sym: Vec<Vec<f64>>,
+    /// Where each of those bars sits along its tendon: unstressed length from the bottom end
+    /// to the bar's middle, m ([`tendon_stations`]).
+    pub tendon_station_m: Vec<Vec<f64>>,
     /// Seam index nearest to the cleft and opposite to it.
     pub cleft_seam: usize,
     /// Seam opposite the cleft.
@@ -919,6 +923,7 @@ pub fn cleft_from_symmetric(
         energy_density_sym,
         tendon_force_cleft: tendon_cleft,
         tendon_force_sym: tendon_sym,
+        tendon_station_m: tendon_stations(b),
         cleft_seam,
         away_seam,
         energy_history: history.rows,

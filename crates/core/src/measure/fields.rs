@@ -56,6 +56,22 @@ pub fn strain_energy_density_into(tri: &[FilmOut], area0: &[f64], out: &mut [f64
     }
 }
 
+/// Where along every tendon each bar of [`tendon_forces`] sits: the unstressed length from the
+/// tendon's bottom end to the bar's middle, `s_k = Σ_{j<k} L0_j + L0_k/2` (m), one value per
+/// bar in the same order. The x axis of a tendon-force plot: it is the same for the symmetric
+/// and the clefted state (a material coordinate), and unlike the bar's index it reads in metres
+/// at any resolution.
+pub fn tendon_stations(b: &Balloon) -> Vec<Vec<f64>> {
+    let mut per_seam = vec![Vec::new(); b.mesh.seams.len()];
+    let mut run = vec![0.0; b.mesh.seams.len()];
+    for (i, &l0) in b.model.bars.l0.iter().enumerate() {
+        let seam = b.mesh.bar_seam[i] as usize;
+        per_seam[seam].push(run[seam] + 0.5 * l0);
+        run[seam] += l0;
+    }
+    per_seam
+}
+
 /// Axial force (N) along every tendon, bottom to top, one value per bar; in a sector the
 /// half-tendon's force is doubled back to the whole tendon's.
 pub fn tendon_forces(b: &Balloon, sim: &Simulation) -> Vec<Vec<f64>> {

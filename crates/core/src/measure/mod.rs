@@ -10,7 +10,7 @@ pub mod shape;
 
 pub use fields::{
     StrainEnergy, strain_energy, strain_energy_density, strain_energy_density_into, stress_fields,
-    tendon_forces,
+    tendon_forces, tendon_stations,
 };
 pub use overclosed::{CountedOnce, counted_once_of_triangles, counted_once_volume};
 pub use shape::{Shape, cyclic_asymmetry, enclosed_volume, shape};

@@ -284,7 +284,9 @@ class CleftTestResult:
     the film stresses at the end (``stress_pk2``, ``principal_pk2``, ``stress_cauchy_local``,
     ``state``, ``angle``, ``strain_energy_density``, as in :class:`InflateResult`); ``stress_true`` and
     ``symmetric_stress_true`` (m, 2) true ``(σ_meridional, σ_hoop)`` Pa; ``tendon_forces`` and
-    ``symmetric_tendon_forces``: per seam, bottom to top, N; ``cleft_seam``, ``away_seam``: the
+    ``symmetric_tendon_forces``: per seam, bottom to top, N; ``tendon_stations``: per seam, where
+    each of those bars sits (unstressed length from the tendon's bottom end to the bar's middle,
+    m: the x axis to plot them against); ``cleft_seam``, ``away_seam``: the
     seam nearest the cleft and the one opposite; ``energy_history`` (k, 3): iteration, strain
     energy (J), kinetic energy (J) at every frame of the test; ``energy_steps``: each step of the
     test in order (seed, release sub-steps, follow-up) as ``(name, first row)``, the index in
@@ -310,6 +312,7 @@ class CleftTestResult:
     symmetric_stress_true: np.ndarray
     tendon_forces: List[np.ndarray]
     symmetric_tendon_forces: List[np.ndarray]
+    tendon_stations: List[np.ndarray]
     cleft_seam: int
     away_seam: int
     energy_history: np.ndarray
