@@ -190,18 +190,44 @@ def test_snapshot_3d_colours_wrinkle_states_by_name():
     assert len(fig.axes) == 1  # a legend, no colour bar
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
     assert legend == ["code -1 (1)", "taut (%d)" % (len(tri) - 14), "wrinkled (10)", "slack (3)"]
-    fig.canvas.draw()  # the drawn faces are depth-sorted: compare colour counts
-    face = ax.collections[0].get_facecolor()
+    # Each face is its category's colour, shaded: a multiple k in [0.35, 1] of it.
     tab10 = plt.get_cmap("tab10").colors
-
-    def count(rgba):
-        return int(np.all(np.isclose(face, rgba), axis=1).sum())
-
-    assert count(to_rgba(tab10[0])) == len(tri) - 14  # taut
-    assert count(to_rgba(tab10[1])) == 10  # wrinkled
-    assert count(to_rgba(tab10[2])) == 3  # slack
-    assert count((0.6, 0.6, 0.6, 1.0)) == 1  # a code the mapping does not name: grey
+    base = {0: to_rgba(tab10[0]), 1: to_rgba(tab10[1]), 2: to_rgba(tab10[2]), -1: (0.6, 0.6, 0.6, 1.0)}
+    fig.canvas.draw()  # the drawn faces are depth-sorted: match each to a category
+    face = ax.collections[0].get_facecolor()
+    seen = {c: 0 for c in base}
+    for rgba in face:
+        hits = [c for c, b in base.items() if _shade_of(rgba, b) is not None]
+        assert len(hits) == 1, rgba
+        seen[hits[0]] += 1
+    assert seen == {0: len(tri) - 14, 1: 10, 2: 3, -1: 1}
     with pytest.raises(InputError, match="one per triangle"):
         cp.snapshot_3d(pos, tri, np.zeros(len(pos), dtype=np.int8), categories=cleft.STATE_NAMES)
     with pytest.raises(InputError, match="whole-number"):
         cp.snapshot_3d(pos, tri, np.full(len(tri), 0.5), categories=cleft.STATE_NAMES)
+
+
+def _shade_of(rgba, base):
+    """k if rgba = (k·base rgb, alpha) with 0.35 <= k <= 1, else None."""
+    k = rgba[:3].sum() / np.sum(base[:3])
+    ok = 0.35 - 1e-9 <= k <= 1 + 1e-9 and np.allclose(rgba[:3], k * np.asarray(base[:3]), atol=1e-9)
+    return k if ok and rgba[3] == base[3] else None
+
+
+def test_snapshot_3d_shades_a_plain_hull_by_the_light():
+    # A plain hull is one colour (silver) shaded by Lambert's law, k = 0.35 + 0.65 |n . l|. On
+    # the cylinder every facet of column j faces radially at its middle angle
+    # theta = 2 pi (j + 1/2) / 24, and the light of a view at elev 0, azim -60 comes from 30 deg
+    # above and 30 deg left of the viewer: l = (0, -cos 30, sin 30), so n . l = -cos 30 sin theta.
+    from matplotlib.colors import to_rgba
+
+    pos, tri = cylinder()
+    fig = cp.snapshot_3d(pos, tri, elev=0.0, azim=-60.0)
+    ax = fig.axes[0]
+    assert ax.get_legend() is None and len(fig.axes) == 1
+    fig.canvas.draw()  # the drawn faces are depth-sorted: compare the sorted shades
+    face = ax.collections[0].get_facecolor()
+    k = np.array([_shade_of(f, to_rgba("silver")) for f in face], dtype=float)
+    theta = 2 * np.pi * ((np.arange(len(tri)) // 2) % 24 + 0.5) / 24
+    expected = 0.35 + 0.65 * np.abs(np.cos(np.pi / 6) * np.sin(theta))
+    np.testing.assert_allclose(np.sort(k), np.sort(expected), atol=1e-9)

@@ -329,8 +329,10 @@ def snapshot_3d(
     """A 3-D view of one frame: the film triangles as a ``Poly3DCollection``.
 
     ``values`` (optional) colours the triangles: one per triangle, or one per node (averaged over
-    each triangle's corners); without it the hull is drawn in one colour. The axes have equal
-    scale in x, y, z (a balloon must look like a balloon).
+    each triangle's corners); without it the hull is drawn in one colour (silver). The axes have
+    equal scale in x, y, z (a balloon must look like a balloon). Plain and ``categories`` colours
+    are shaded by a light above and to the left of the viewer, so the lobes and a cleft read as
+    a surface; colour-mapped ``values`` are not shaded, so each face matches the colour bar.
 
     ``categories`` makes ``values`` integer codes, one per triangle, drawn in one colour each with
     a legend of their names instead of a colour bar: ``categories=cleft.STATE_NAMES`` shows the
@@ -347,13 +349,8 @@ def snapshot_3d(
     if tri.size and (tri.min() < 0 or tri.max() >= len(x)):
         raise InputError(f"refer to node {tri.max()}, but there are {len(x)} nodes", field="triangles")
     fig, ax = _new_axes(ax, (6.5, 6.0), projection="3d")
-    # Edges in the face colour (unless asked for) hide the anti-aliasing seams between triangles.
-    poly = Poly3DCollection(x[tri], linewidths=0.3)
-    ax.add_collection3d(poly)
-    poly.set_edgecolor(edgecolor or "face")
-    if values is not None and categories is not None:
-        _colour_by_category(fig, ax, poly, values, categories, len(tri), label)
-    elif values is not None:
+    verts = x[tri]
+    if values is not None and categories is None:
         v = np.asarray(values, dtype=float).ravel()
         if len(v) == len(x) and len(v) != len(tri):
             v = v[tri].mean(axis=1)
@@ -362,12 +359,28 @@ def snapshot_3d(
                 f"has {len(v)} values; need one per triangle ({len(tri)}) or per node ({len(x)})",
                 field="values",
             )
+        # Edges in the face colour (unless asked for) hide the anti-aliasing seams between
+        # triangles. Colour-mapped faces are not shaded, so each matches the colour bar.
+        poly = Poly3DCollection(verts, linewidths=0.3)
+        ax.add_collection3d(poly)
+        poly.set_edgecolor(edgecolor or "face")
         poly.set_array(v)
         poly.set_cmap(cmap)
         poly.set_clim(vmin if vmin is not None else v.min(), vmax if vmax is not None else v.max())
         fig.colorbar(poly, ax=ax, shrink=0.6, label=label)
     else:
-        poly.set_facecolor("tab:gray")
+        if categories is not None:
+            face, handles = _category_colours(values, categories, len(tri))
+            ax.legend(handles=handles, title=label, loc="upper left")
+        else:
+            from matplotlib.colors import to_rgba
+
+            face = np.tile(to_rgba("silver"), (len(tri), 1))
+        # Plain and categorical colours are shaded (Lambert, light from above and left of the
+        # viewer), so the shape reads as a surface and not as a flat silhouette.
+        face = _shaded(face, verts, elev, azim)
+        poly = Poly3DCollection(verts, facecolors=face, edgecolors=edgecolor or face, linewidths=0.3)
+        ax.add_collection3d(poly)
     lo, hi = x.min(axis=0), x.max(axis=0)
     c, h = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-12)
     ax.set_xlim(c[0] - h, c[0] + h)
@@ -382,29 +395,47 @@ def snapshot_3d(
     return fig
 
 
-def _colour_by_category(
-    fig: Any, ax: Any, poly: Any, values: ArrayLike, categories: Mapping[int, str], n_tri: int, label: str
-) -> None:
-    """Face colours of :func:`snapshot_3d` from integer codes (one per triangle) and a legend
-    naming the codes present: named codes in the "tab10" colours in the mapping's order, others
-    grey."""
+def _category_colours(
+    values: ArrayLike, categories: Mapping[int, str], n_tri: int
+) -> Tuple[NDArray[np.float64], list]:
+    """Face colours (n_tri, 4) of :func:`snapshot_3d` from integer codes, one per triangle, and
+    legend handles naming the codes present (with their counts): named codes in the "tab10"
+    colours in the mapping's order, others grey."""
     from matplotlib.patches import Patch
 
+    if values is None:
+        raise InputError("are needed when categories are given (one code per triangle)", field="values")
     raw = np.asarray(values).ravel()
     if len(raw) != n_tri:
         raise InputError(f"has {len(raw)} codes; categories need one per triangle ({n_tri})", field="values")
-    if raw.size and not np.all(np.isfinite(raw.astype(float)) & (raw.astype(float) == np.round(raw.astype(float)))):
+    f = raw.astype(float)
+    if raw.size and not np.all(np.isfinite(f) & (f == np.round(f))):
         raise InputError("must be whole-number codes when categories are given", field="values")
     codes = raw.astype(np.int64)
     palette = _plt().get_cmap("tab10").colors
     colour = {int(c): palette[k % len(palette)] for k, c in enumerate(categories)}
-    present = [int(c) for c in np.unique(codes)]
     face = np.empty((n_tri, 4))
     handles = []
-    for c in present:
+    for c in (int(c) for c in np.unique(codes)):
         rgba = (*colour.get(c, (0.6, 0.6, 0.6)), 1.0)
         face[codes == c] = rgba
         name = categories.get(c, f"code {c}")
         handles.append(Patch(facecolor=rgba, label=f"{name} ({int((codes == c).sum())})"))
-    poly.set_facecolor(face)
-    ax.legend(handles=handles, title=label, loc="upper left")
+    return face, handles
+
+
+def _shaded(face: NDArray[np.float64], verts: NDArray[np.float64], elev: float, azim: float) -> NDArray[np.float64]:
+    """``face`` (n, 4) RGBA darkened by Lambert shading, ``0.35 + 0.65·|n·l|``: ``n`` each
+    triangle's unit normal, ``l`` the direction of a light 30° above and 30° to the left of the
+    viewer of ``view_init(elev, azim)`` (|n·l|, so either orientation of a triangle is lit the
+    same). A degenerate triangle keeps its colour."""
+    n = np.cross(verts[:, 1] - verts[:, 0], verts[:, 2] - verts[:, 0])
+    norm = np.linalg.norm(n, axis=1)
+    e, a = np.radians(elev + 30.0), np.radians(azim - 30.0)
+    light = np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        lambert = np.abs(n @ light) / norm
+    k = np.where(norm > 0, 0.35 + 0.65 * lambert, 1.0)
+    out = face.copy()
+    out[:, :3] *= k[:, None]
+    return out
