@@ -81,9 +81,88 @@ pub fn finite_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)>
     r
 }
 
+/// The values between which the fractions `lower` and `upper` (0 ≤ lower ≤ upper ≤ 1) of the
+/// total weight lie: with the finite values sorted and `W(v)` the weight of the values up to
+/// `v`, the first value whose `W` reaches `lower·W_total` and the first whose `W` reaches
+/// `upper·W_total`. Pairs whose value is not finite, or whose weight is not finite and
+/// positive, are left out; `None` if none is left. `scratch` holds the sorted pairs (reused,
+/// so a caller drawing many frames allocates once).
+///
+/// Why weights: a colour range spanning the whole of a balloon's stress field is set by the
+/// sliver triangles at the fittings (on nasa-b1 at 12×2, over 5% of the triangles by count
+/// carry 1–7 MPa against 0.1–0.4 MPa over the rest of the hull), so min–max or a count
+/// quantile paints the hull one colour. Weighted by area, the slivers' share is small and the
+/// 1–99% range spans the film (0.12–0.41 MPa there).
+pub fn weighted_quantile_range(
+    values: &[f64],
+    weights: &[f64],
+    lower: f64,
+    upper: f64,
+    scratch: &mut Vec<(f64, f64)>,
+) -> Option<(f64, f64)> {
+    scratch.clear();
+    scratch.extend(
+        values
+            .iter()
+            .zip(weights)
+            .filter(|(v, w)| v.is_finite() && w.is_finite() && **w > 0.0)
+            .map(|(&v, &w)| (v, w)),
+    );
+    if scratch.is_empty() {
+        return None;
+    }
+    scratch.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    let total: f64 = scratch.iter().map(|p| p.1).sum();
+    let at = |q: f64| {
+        let target = q.clamp(0.0, 1.0) * total;
+        let mut run = 0.0;
+        for &(v, w) in scratch.iter() {
+            run += w;
+            if run >= target {
+                return v;
+            }
+        }
+        scratch[scratch.len() - 1].0
+    };
+    Some((at(lower), at(upper)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn weighted_quantiles_leave_out_light_outliers_and_bad_pairs() {
+        let mut scratch = Vec::new();
+        // 100 equal weights on 1..=100: the 1% and 99% points are 1 and 99.
+        let v: Vec<f64> = (1..=100).map(f64::from).collect();
+        let w = vec![1.0; 100];
+        assert_eq!(
+            weighted_quantile_range(&v, &w, 0.01, 0.99, &mut scratch),
+            Some((1.0, 99.0))
+        );
+        // Ten huge values of a hundredth of the weight each (0.1% in all) fall outside 1–99%;
+        // by count they are 9% of the values and would set the top of the range.
+        let mut v2 = v.clone();
+        let mut w2 = w.clone();
+        v2.extend([1e6; 10]);
+        w2.extend([0.01; 10]);
+        // Of the total 100.1 the 1% point (1.001) is reached at 2 and the 99% point (99.099)
+        // at 100.
+        let (lo, hi) = weighted_quantile_range(&v2, &w2, 0.01, 0.99, &mut scratch).unwrap();
+        assert_eq!((lo, hi), (2.0, 100.0));
+        // The whole range, and NaN values / zero, negative or NaN weights left out.
+        let v3 = [3.0, f64::NAN, -2.0, 7.0, 100.0, 50.0];
+        let w3 = [1.0, 1.0, 1.0, 1.0, 0.0, -1.0];
+        assert_eq!(
+            weighted_quantile_range(&v3, &w3, 0.0, 1.0, &mut scratch),
+            Some((-2.0, 7.0))
+        );
+        assert_eq!(
+            weighted_quantile_range(&[f64::NAN], &[1.0], 0.0, 1.0, &mut scratch),
+            None
+        );
+    }
 
     #[test]
     fn viridis_hits_its_anchors_and_clamps() {

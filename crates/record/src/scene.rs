@@ -5,7 +5,7 @@ use foxglove::messages::{
     TriangleListPrimitive, line_primitive,
 };
 
-use crate::color::{Rgb, finite_range, map_range, wrinkle_color};
+use crate::color::{Rgb, finite_range, map_range, weighted_quantile_range, wrinkle_color};
 use crate::error::{RecordError, Result};
 use crate::mesh::{Frame, Topology, major_principal};
 
@@ -40,15 +40,31 @@ impl HullColoring {
 }
 
 /// The value range the continuous colour map spans.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ColorRange {
-    /// Min and max of the field in each frame. Colours are then not comparable between
-    /// frames; the range used is written into the entity metadata (`color_min`, `color_max`)
-    /// so it is always stated. Default because no fixed range suits every run.
-    #[default]
+    /// In each frame, from the value below which the fraction `lower` of the film's area lies
+    /// to the one below which `upper` of it lies (weights: each triangle's area in that frame,
+    /// or for a nodal field a third of the area of each triangle round the node;
+    /// [`weighted_quantile_range`]); values beyond are drawn in the end colours. Default, with
+    /// 1% and 99%: min–max is set by the sliver triangles at the fittings, whose stresses are
+    /// ten times the hull's (over 5% of the triangles on nasa-b1 at 12×2, a small share of its
+    /// area), and would paint the whole hull one colour.
+    PerFrameArea { lower: f64, upper: f64 },
+    /// Min and max of the field in each frame.
     PerFrame,
     /// A fixed range in the field's units (Pa for stress), the same for every frame.
     Fixed { min: f64, max: f64 },
+}
+
+/// Per-frame ranges are not comparable between frames; the range used is written into the
+/// entity metadata (`color_min`, `color_max`) so it is always stated.
+impl Default for ColorRange {
+    fn default() -> Self {
+        ColorRange::PerFrameArea {
+            lower: 0.01,
+            upper: 0.99,
+        }
+    }
 }
 
 fn rgb(c: Rgb) -> Color {
@@ -78,6 +94,10 @@ pub(crate) fn timestamp(ns: u64) -> Timestamp {
 pub(crate) struct SceneBuilder {
     update: SceneUpdate,
     scratch: Vec<f64>,
+    /// Area weights of the colour range ([`ColorRange::PerFrameArea`]).
+    weights: Vec<f64>,
+    /// Sorted (value, weight) pairs of the colour range.
+    pairs: Vec<(f64, f64)>,
 }
 
 impl SceneBuilder {
@@ -94,6 +114,8 @@ impl SceneBuilder {
                 entities: vec![entity],
             },
             scratch: Vec::new(),
+            weights: Vec::new(),
+            pairs: Vec::new(),
         }
     }
 
@@ -149,7 +171,10 @@ impl SceneBuilder {
         match coloring {
             HullColoring::MajorPrincipalStress | HullColoring::ElementScalar => {
                 let vals = per_element.unwrap();
-                let (lo, hi) = resolve(range, vals);
+                if matches!(range, ColorRange::PerFrameArea { .. }) {
+                    triangle_areas(topo, frame, &mut self.weights, false);
+                }
+                let (lo, hi) = resolve(range, vals, &self.weights, &mut self.pairs);
                 stated_range = Some((lo, hi));
                 for (t, &v) in topo.triangles.iter().zip(vals) {
                     let c = rgb(map_range(v, lo, hi));
@@ -171,7 +196,10 @@ impl SceneBuilder {
             }
             HullColoring::NodeScalar => {
                 need(frame.node_scalar.len() == topo.n_nodes, "node_scalar")?;
-                let (lo, hi) = resolve(range, frame.node_scalar);
+                if matches!(range, ColorRange::PerFrameArea { .. }) {
+                    triangle_areas(topo, frame, &mut self.weights, true);
+                }
+                let (lo, hi) = resolve(range, frame.node_scalar, &self.weights, &mut self.pairs);
                 stated_range = Some((lo, hi));
                 tri.points.extend(frame.positions.iter().map(|&p| p3(p)));
                 tri.colors
@@ -219,9 +247,117 @@ impl SceneBuilder {
     }
 }
 
-fn resolve(range: ColorRange, vals: &[f64]) -> (f64, f64) {
+/// The colour range of `vals` (`weights`: their areas, read by [`ColorRange::PerFrameArea`]).
+fn resolve(
+    range: ColorRange,
+    vals: &[f64],
+    weights: &[f64],
+    pairs: &mut Vec<(f64, f64)>,
+) -> (f64, f64) {
     match range {
         ColorRange::Fixed { min, max } => (min, max),
         ColorRange::PerFrame => finite_range(vals.iter().copied()).unwrap_or((0.0, 1.0)),
+        ColorRange::PerFrameArea { lower, upper } => {
+            weighted_quantile_range(vals, weights, lower, upper, pairs).unwrap_or((0.0, 1.0))
+        }
+    }
+}
+
+/// Each triangle's area in `frame` into `out` (`per_node`: a third of it to each corner, the
+/// nodes' lumped areas, instead).
+fn triangle_areas(topo: &Topology<'_>, frame: &Frame<'_>, out: &mut Vec<f64>, per_node: bool) {
+    out.clear();
+    out.resize(if per_node { topo.n_nodes } else { 0 }, 0.0);
+    let x = frame.positions;
+    for t in topo.triangles {
+        let [a, b, c] = t.map(|n| x[n as usize]);
+        let (u, v) = (
+            [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+            [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
+        );
+        let n = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
+        let area = 0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        if per_node {
+            for &k in t {
+                out[k as usize] += area / 3.0;
+            }
+        } else {
+            out.push(area);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `color_min`, `color_max` of a built scene.
+    fn stated(update: &SceneUpdate) -> (f64, f64) {
+        let m = &update.entities[0].metadata;
+        let get = |k: &str| {
+            m.iter()
+                .find(|p| p.key == k)
+                .map(|p| p.value.parse::<f64>().unwrap())
+                .unwrap()
+        };
+        (get("color_min"), get("color_max"))
+    }
+
+    #[test]
+    fn the_default_colour_range_spans_the_film_area_not_the_slivers() {
+        // 100 right triangles of area 0.5 m² with uniaxial stress 1..=100 Pa (σ1 = s11), and
+        // 20 slivers of 5e-5 m² each (0.002% of the area, 17% of the triangles) at 1e6 Pa.
+        let mut pos = Vec::new();
+        let mut tris = Vec::new();
+        let mut stress = Vec::new();
+        for k in 0..120u32 {
+            let (x, h) = (2.0 * k as f64, if k < 100 { 1.0 } else { 1e-4 });
+            pos.extend([[x, 0.0, 0.0], [x + 1.0, 0.0, 0.0], [x, h, 0.0]]);
+            tris.push([3 * k, 3 * k + 1, 3 * k + 2]);
+            stress.push([if k < 100 { f64::from(k + 1) } else { 1e6 }, 0.0, 0.0]);
+        }
+        let topo = Topology {
+            n_nodes: pos.len(),
+            triangles: &tris,
+            bars: &[],
+        };
+        let frame = Frame {
+            stress: &stress,
+            ..Frame::new(0.0, 0, &pos)
+        };
+        let mut b = SceneBuilder::new();
+        let coloring = HullColoring::MajorPrincipalStress;
+        // Of the area 50.001 m², 1% (0.50001) is reached at the second film triangle and 99%
+        // (49.50099) at the hundredth; the slivers' 1e6 Pa is beyond.
+        let u = b
+            .build(&topo, &frame, coloring, ColorRange::default(), 0)
+            .unwrap();
+        assert_eq!(stated(u), (2.0, 100.0));
+        // Min–max, on request, is set by the slivers.
+        let u = b
+            .build(&topo, &frame, coloring, ColorRange::PerFrame, 0)
+            .unwrap();
+        assert_eq!(stated(u), (1.0, 1e6));
+        // A nodal field, weighted by the nodes' lumped areas (the same here: three nodes per
+        // triangle, each with the triangle's value).
+        let node: Vec<f64> = stress.iter().flat_map(|s| [s[0]; 3]).collect();
+        let frame = Frame {
+            node_scalar: &node,
+            ..Frame::new(0.0, 0, &pos)
+        };
+        let u = b
+            .build(
+                &topo,
+                &frame,
+                HullColoring::NodeScalar,
+                ColorRange::default(),
+                0,
+            )
+            .unwrap();
+        assert_eq!(stated(u), (2.0, 100.0));
     }
 }

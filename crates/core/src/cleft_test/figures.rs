@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use crate::cleft_test::procedure::CleftTest;
 use crate::error::{CoreError, Result};
+use crate::record::color::weighted_quantile_range;
 use crate::record::figure::{HeatMap, LinePlot, Series, splat_to_grid};
 
 fn out(e: crate::record::RecordError) -> CoreError {
@@ -64,44 +65,60 @@ pub fn write_figures(t: &CleftTest, dir: &Path) -> Result<Vec<PathBuf>> {
     let x_range = (-180.0, 180.0);
     let y_range = range(zn.iter().copied());
     let mut paths = Vec::new();
-    let mut map =
-        |name: &str, title: &str, label: &str, x: &[f64], y: &[f64], v: &[f64]| -> Result<()> {
-            let grid = splat_to_grid(x, y, v, x_range, y_range, nx, ny);
-            let path = dir.join(name);
-            HeatMap {
-                title,
-                x_label: "theta (deg, symmetric state)",
-                y_label: "z (m, symmetric state)",
-                colorbar_label: label,
-                x_range,
-                y_range,
-                nx,
-                ny,
-                values: &grid,
-                value_range: None,
-            }
-            .write_png(&path)
-            .map_err(out)?;
-            paths.push(path);
-            Ok(())
-        };
+    let mut map = |name: &str,
+                   title: &str,
+                   label: &str,
+                   x: &[f64],
+                   y: &[f64],
+                   v: &[f64],
+                   value_range: Option<(f64, f64)>|
+     -> Result<()> {
+        let grid = splat_to_grid(x, y, v, x_range, y_range, nx, ny);
+        let path = dir.join(name);
+        HeatMap {
+            title,
+            x_label: "theta (deg, symmetric state)",
+            y_label: "z (m, symmetric state)",
+            colorbar_label: label,
+            x_range,
+            y_range,
+            nx,
+            ny,
+            values: &grid,
+            value_range,
+        }
+        .write_png(&path)
+        .map_err(out)?;
+        paths.push(path);
+        Ok(())
+    };
     let merid: Vec<f64> = f.stress_cleft.iter().map(|s| s[0] * 1e-6).collect();
     let hoop: Vec<f64> = f.stress_cleft.iter().map(|s| s[1] * 1e-6).collect();
+    // The film fields' colours span 1–99% of the film's (reference) area, not min–max: the
+    // sliver triangles at the fittings carry ten times the hull's stress (a thousand times its
+    // energy density) and would set the range ([`weighted_quantile_range`]); values beyond are
+    // drawn in the end colours.
+    let area0 = &t.balloon.model.triangles.area0;
+    let mut pairs = Vec::new();
+    let mut film_range = |v: &[f64]| weighted_quantile_range(v, area0, 0.01, 0.99, &mut pairs);
+    let (merid_range, hoop_range) = (film_range(&merid), film_range(&hoop));
     map(
         "meridional_stress.png",
         "Meridional stress at the end",
-        "MPa",
+        "MPa (1-99% of the film area)",
         &te,
         &ze,
         &merid,
+        merid_range,
     )?;
     map(
         "hoop_stress.png",
         "Hoop stress at the end",
-        "MPa",
+        "MPa (1-99% of the film area)",
         &te,
         &ze,
         &hoop,
+        hoop_range,
     )?;
     // log10: the density spans decades (≈ 1e-3 J/m² in a symmetric hull, 1e-2–1 where a
     // cleft shears the gores); floored at 1e-6 J/m² so slack film stays on the scale.
@@ -110,13 +127,15 @@ pub fn write_figures(t: &CleftTest, dir: &Path) -> Result<Vec<PathBuf>> {
         .iter()
         .map(|d| d.max(1e-6).log10())
         .collect();
+    let density_range = film_range(&log_density);
     map(
         "strain_energy_density.png",
         "Film strain energy density at the end (log10)",
-        "log10 J/m^2",
+        "log10 J/m^2 (1-99% of the film area)",
         &te,
         &ze,
         &log_density,
+        density_range,
     )?;
     map(
         "delta_r.png",
@@ -125,6 +144,7 @@ pub fn write_figures(t: &CleftTest, dir: &Path) -> Result<Vec<PathBuf>> {
         &tn,
         &zn,
         &f.displacement.dr,
+        None,
     )?;
 
     // x: where each bar sits along its tendon (unstressed length from the bottom end, the same
