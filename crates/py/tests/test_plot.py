@@ -231,3 +231,23 @@ def test_snapshot_3d_shades_a_plain_hull_by_the_light():
     theta = 2 * np.pi * ((np.arange(len(tri)) // 2) % 24 + 0.5) / 24
     expected = 0.35 + 0.65 * np.abs(np.cos(np.pi / 6) * np.sin(theta))
     np.testing.assert_allclose(np.sort(k), np.sort(expected), atol=1e-9)
+
+
+def test_theta_z_map_robust_spans_1_to_99_percent_of_the_film_area():
+    pos, tri = cylinder()  # 480 triangles of equal area
+    v = np.arange(1.0, len(tri) + 1)
+    # 1% of the area (4.8 triangles) is reached at the 5th value, 99% (475.2) at the 476th.
+    fig = cp.theta_z_map(pos, v, tri, robust=True)
+    assert fig.axes[0].collections[0].get_clim() == (5.0, 476.0)
+    # A hundred times the value on two triangles shrunk to slivers: by area they are beyond
+    # the 99% point (min-max would reach 48 000), and an explicit vmax still wins.
+    pos2 = pos.copy()
+    v2 = v.copy()
+    top = len(tri) - 2
+    for t in (top, top + 1):
+        v2[t] = 100 * len(tri)
+    pos2[tri[top:, 2]] = pos2[tri[top:, 0]] + 1e-6 * (pos2[tri[top:, 2]] - pos2[tri[top:, 0]])
+    lo, hi = cp.theta_z_map(pos2, v2, tri, robust=True).axes[0].collections[0].get_clim()
+    assert hi < len(tri) and lo >= 1.0
+    assert cp.theta_z_map(pos2, v2, tri, robust=True, vmax=7.0).axes[0].collections[0].get_clim()[1] == 7.0
+    assert cp.theta_z_map(pos2, v2, tri).axes[0].collections[0].get_clim() == (1.0, 100.0 * len(tri))

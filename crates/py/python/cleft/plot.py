@@ -163,9 +163,17 @@ def theta_z_map(
     cmap: str = "viridis",
     vmin: Optional[float] = None,
     vmax: Optional[float] = None,
+    robust: bool = False,
     ax: Any = None,
 ):
     """The hull unwrapped into the (θ, z) plane, coloured by a nodal or element field.
+
+    ``robust=True`` spans the colours (where ``vmin`` / ``vmax`` are not given) over 1–99% of
+    the film's area instead of min–max: each triangle weighted by its area, a nodal field by
+    the nodes' lumped areas (a third of each triangle round them), plain percentiles without
+    ``triangles``. On a balloon the sliver triangles at the fittings carry about ten times the
+    hull's stress and, by min–max, paint the rest one colour; the ``cleft cleft-test`` maps use
+    the same 1–99% rule.
 
     ``positions`` (nodes, 3) is one frame; ``values`` has one entry per node or per triangle
     (element fields need ``triangles`` (E, 3)). θ (degrees, −180…180) and z are the cylindrical
@@ -205,6 +213,10 @@ def theta_z_map(
     if method == "mesh" and tri is None:
         raise InputError("method 'mesh' needs the triangles", field="triangles")
 
+    if robust and (vmin is None or vmax is None):
+        lo, hi = _film_area_limits(x, v, tri, kind)
+        vmin = lo if vmin is None else vmin
+        vmax = hi if vmax is None else vmax
     cyl = dict(axis_point=axis_point, axis_dir=axis_dir, theta0=theta0)
     theta, z, r = cylindrical(x, **cyl)
     import matplotlib.tri as mtri
@@ -252,8 +264,32 @@ def theta_z_map(
     ax.set_xlabel("θ (deg)")
     ax.set_ylabel("z (m)")
     ax.set_title(title if title is not None else f"{label} ({kind} field), unwrapped θ–z map")
-    fig.colorbar(art, ax=ax, label=label)
+    fig.colorbar(art, ax=ax, label=label, extend="both" if robust else "neither")
     return fig
+
+
+def _film_area_limits(
+    x: NDArray[np.float64], v: NDArray[np.float64], tri: Optional[NDArray[np.int64]], kind: str
+) -> Tuple[float, float]:
+    """The values below which 1% and 99% of the film's area lie (:func:`theta_z_map`'s
+    ``robust``): the first sorted value whose cumulative weight reaches each fraction of the
+    total, as the Rust figures' ``weighted_quantile_range``."""
+    if tri is None:
+        w = np.ones(len(v))
+    else:
+        area = 0.5 * np.linalg.norm(np.cross(x[tri[:, 1]] - x[tri[:, 0]], x[tri[:, 2]] - x[tri[:, 0]]), axis=1)
+        if kind == "element":
+            w = area
+        else:
+            w = np.zeros(len(x))
+            np.add.at(w, tri.ravel(), np.repeat(area / 3.0, 3))
+    keep = np.isfinite(v) & np.isfinite(w) & (w > 0)
+    if not keep.any():
+        raise InputError("has no finite value on film of positive area to span", field="values")
+    order = np.argsort(v[keep], kind="stable")
+    vs, cw = v[keep][order], np.cumsum(w[keep][order])
+    at = lambda q: float(vs[min(np.searchsorted(cw, q * cw[-1]), len(vs) - 1)])  # noqa: E731
+    return at(0.01), at(0.99)
 
 
 def shear_curves(
