@@ -139,6 +139,11 @@ def test_energy_history(tmp_path):
     fig = cp.energy_history(en, keys=["kinetic"], logy=True)
     assert fig.axes[0].get_yscale() == "log"
     plt.close(fig)
+    # A series that is 0 throughout (a quasi-static run's kinetic energy) cannot show on a log
+    # axis; the legend says so instead of listing an invisible line.
+    fig = cp.energy_history({**en, "viscous": np.zeros(50)}, keys=["viscous", "strain"], logy=True)
+    assert [ln.get_label() for ln in fig.axes[0].get_lines()] == ["viscous (0 throughout)", "strain"]
+    plt.close(fig)
     with pytest.raises(InputError, match="time"):
         cp.energy_history({"kinetic": t})
 

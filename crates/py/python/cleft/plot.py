@@ -103,7 +103,8 @@ def energy_history(
     ``energies`` maps names to equal-length 1-D arrays, one of them the time (``time``, ``t`` or
     ``times``, or ``time_key``); it is what :func:`cleft.read_run` returns as ``run.energies``.
     ``keys`` selects and orders the series (default: every other numeric series; ``step`` is
-    skipped). ``logy`` draws |E| on a log axis (dissipation and kinetic energy span decades).
+    skipped). ``logy`` draws |E| on a log axis (dissipation and kinetic energy span decades);
+    a series that is 0 throughout cannot show there and is labelled so in the legend.
     """
     tk, t = _series_time(energies, time_key)
     if keys is None:
@@ -115,7 +116,12 @@ def energy_history(
         y = np.asarray(energies[k], dtype=float)
         if y.shape != t.shape:
             raise InputError(f"has shape {y.shape}, the time has {t.shape}", field=k)
-        ax.plot(t, np.abs(y) if logy else y, label=k.replace("_", " "))
+        name = k.replace("_", " ")
+        if logy and y.size and np.all(y == 0):
+            # Nothing to draw on a log axis (a quasi-static run has no kinetic energy): say so
+            # in the legend rather than list a line that is not there.
+            name += " (0 throughout)"
+        ax.plot(t, np.abs(y) if logy else y, label=name)
     if logy:
         ax.set_yscale("log")
     ax.set_xlabel("time (s)")
