@@ -7,7 +7,7 @@ stress pattern breaks. Usage:
 
     .venv/bin/python examples/theta_z_stress_map.py RUN.mcap [--frame -1] [--out map.png]
         [--component s11|s22|s12|sigma1|sigma2] [--method mesh|scatter|grid]
-        [--axis-point X Y Z] [--axis-dir X Y Z]
+        [--axis-point X Y Z] [--axis-dir X Y Z] [--min-max]
 
 RUN.mcap is any run file written by cleft (see docs/python.md, "Producing a run file"). Without
 a clefting run at hand, the recorder's sample (a small cylinder) shows the mechanics:
@@ -50,6 +50,12 @@ def main(argv=None) -> int:
     ap.add_argument("--axis-point", type=float, nargs=3, default=(0.0, 0.0, 0.0))
     ap.add_argument("--axis-dir", type=float, nargs=3, default=(0.0, 0.0, 1.0))
     ap.add_argument("--out", default="theta_z_stress_map.png", help="output image")
+    ap.add_argument(
+        "--min-max",
+        action="store_true",
+        help="colours over the field's min..max (default: 1-99%% of the film area, which the "
+        "fittings' sliver triangles do not set)",
+    )
     args = ap.parse_args(argv)
 
     try:
@@ -73,6 +79,7 @@ def main(argv=None) -> int:
         values / 1e3,
         run.triangles,
         method=args.method,
+        robust=not args.min_max,
         axis_point=args.axis_point,
         axis_dir=args.axis_dir,
         label=label,

@@ -172,5 +172,6 @@ def test_example_theta_z_stress_map(sample_dir, tmp_path):
     assert out.stat().st_size > 5000
     assert mod.main([str(sample_dir / "sample.mcap"), "--component", "sigma1", "--method", "grid",
                      "--out", str(out)]) == 0
+    assert mod.main([str(sample_dir / "sample.mcap"), "--min-max", "--out", str(out)]) == 0
     assert mod.main([str(tmp_path / "none.mcap")]) == 2
     assert mod.main([str(sample_dir / "sample.mcap"), "--frame", "7"]) == 2
