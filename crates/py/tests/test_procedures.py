@@ -429,6 +429,12 @@ def test_cleft_test_progress_and_files(test48_cleft):
     assert json.loads((out / "summary.json").read_text()) == r.summary
     run = cleft.read_run(out / "cleft-test.mcap")
     assert run.complete and float(run.summary["CF6"]) == r.summary["CF6"]
+    # The run file plays the cleft from the hull it starts from: its first frame is the
+    # symmetric start (positions bit for bit, the summary's symmetric strain energy), its
+    # last the end state.
+    np.testing.assert_array_equal(run.positions[0], r.symmetric_positions)
+    assert run.energies["strain"][0] == pytest.approx(r.summary["strain_energy_sym_j"], rel=1e-12)
+    np.testing.assert_array_equal(run.positions[-1], r.positions)
     assert any(p.suffix == ".png" for p in r.files)
 
 

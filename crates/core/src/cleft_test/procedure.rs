@@ -683,13 +683,6 @@ pub fn cleft_from_symmetric(
     observer: &mut dyn Observer,
 ) -> Result<CleftTest> {
     let t0 = Instant::now();
-    let mut history = EnergyHistory {
-        inner: observer,
-        rows: Vec::new(),
-        steps: Vec::new(),
-        offset: 0,
-        last: 0,
-    };
     let SymmetricStart {
         balloon,
         mut sim,
@@ -697,6 +690,14 @@ pub fn cleft_from_symmetric(
         mut steps,
         mut iterations,
     } = start;
+    start_frame(&sim, observer);
+    let mut history = EnergyHistory {
+        inner: observer,
+        rows: Vec::new(),
+        steps: Vec::new(),
+        offset: 0,
+        last: 0,
+    };
     let b = &balloon;
 
     // Symmetric figures.
@@ -939,6 +940,30 @@ pub fn cleft_from_symmetric(
 
 /// Passes every call through and keeps `(cumulative iteration, strain energy, kinetic energy)`
 /// at each frame, for the energy-history figure.
+/// One frame of the symmetric start, before the seed: a run file then plays the cleft's
+/// formation from the hull it starts from (the relaxation's own frames come every
+/// `frame_every` iterations and at the end of a step, never at its iteration 0). Sent to the
+/// caller's observer only, so the energy history (which starts at the symmetric state in its
+/// own right) does not count it twice.
+fn start_frame(sim: &Simulation, observer: &mut dyn Observer) {
+    let mut energies = sim.energies;
+    energies.strain_film = sim.fields.tri.iter().map(|o| o.energy).sum();
+    energies.strain_bar = sim.fields.bar.iter().map(|o| o.energy).sum();
+    observer.on_frame(&crate::observer::Frame {
+        step_index: 0,
+        step_name: "symmetric start",
+        iteration: 0,
+        time: sim.state.time,
+        progress: 1.0,
+        model: &sim.model,
+        state: &sim.state,
+        fields: &sim.fields,
+        energies: &energies,
+        residual: None,
+        contact_force: sim.contact.as_ref().and_then(|c| c.last_forces()),
+    });
+}
+
 struct EnergyHistory<'a> {
     inner: &'a mut dyn Observer,
     rows: Vec<(u64, f64, f64)>,
