@@ -267,6 +267,18 @@ def test_inflate_design_dict_is_the_same_run_as_the_file():
     assert [untimed(x) for x in a["steps"]] == [untimed(x) for x in b["steps"]]
 
 
+def test_an_inflation_run_file_starts_from_the_unstrained_hull(tmp_path):
+    # Regression: a relaxation records no frame at its iteration 0, so the run file began at
+    # the first step's 2 000th iteration; it now starts with the unstrained lobed hull (the
+    # mesh's reference state: no strain energy) and ends with the inflated one.
+    r = cleft.inflate(DESIGNS / "test-48.toml", resolution="8x2", symmetry="hull", out=tmp_path)
+    run = cleft.read_run(tmp_path / "inflate.mcap")
+    assert run.complete
+    np.testing.assert_array_equal(run.positions[0], r.initial_positions)
+    assert abs(run.energies["strain"][0]) < 1e-12 * r.summary["strain_energy_J"]
+    np.testing.assert_array_equal(run.positions[-1], r.positions)
+
+
 def test_inflate_progress_and_overrides():
     seen = []
     base = cleft.inflate(DESIGNS / "test-48.toml", resolution="12x2", hold=1)

@@ -946,22 +946,7 @@ pub fn cleft_from_symmetric(
 /// caller's observer only, so the energy history (which starts at the symmetric state in its
 /// own right) does not count it twice.
 fn start_frame(sim: &Simulation, observer: &mut dyn Observer) {
-    let mut energies = sim.energies;
-    energies.strain_film = sim.fields.tri.iter().map(|o| o.energy).sum();
-    energies.strain_bar = sim.fields.bar.iter().map(|o| o.energy).sum();
-    observer.on_frame(&crate::observer::Frame {
-        step_index: 0,
-        step_name: "symmetric start",
-        iteration: 0,
-        time: sim.state.time,
-        progress: 1.0,
-        model: &sim.model,
-        state: &sim.state,
-        fields: &sim.fields,
-        energies: &energies,
-        residual: None,
-        contact_force: sim.contact.as_ref().and_then(|c| c.last_forces()),
-    });
+    sim.send_frame(observer, 0, "symmetric start", 0, 1.0, None);
 }
 
 struct EnergyHistory<'a> {

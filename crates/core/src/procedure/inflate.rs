@@ -288,6 +288,11 @@ pub fn inflate(
         0.0,
     );
     let ip = sim.add_load(Box::new(pressure), Amplitude::Constant(1.0));
+    // One frame of the unstrained lobed hull before the first step (a relaxation records none
+    // at its iteration 0), so a run file plays the inflation from the shape it starts from;
+    // the evaluation only fills the fields the frame reports (zero stress, the film's state).
+    sim.evaluate();
+    sim.send_frame(observer, 0, "unstrained", 0, 0.0, None);
     let mut steps = Vec::new();
     let mut converged = true;
     let mut iterations = 0;

@@ -360,6 +360,37 @@ impl Simulation {
         self.energies
     }
 
+    /// Sends the current state to `obs` as one frame of step `step_index` (`step_name`) at
+    /// `iteration`, with the film and bar strain energies of the last force evaluation: the
+    /// frames of a relaxation, and the one frame a procedure records of the state it starts
+    /// from (a relaxation records none at its iteration 0).
+    pub fn send_frame(
+        &self,
+        obs: &mut dyn Observer,
+        step_index: usize,
+        step_name: &str,
+        iteration: u64,
+        progress: f64,
+        residual: Option<f64>,
+    ) {
+        let mut energies = self.energies;
+        energies.strain_film = self.fields.tri.iter().map(|o| o.energy).sum();
+        energies.strain_bar = self.fields.bar.iter().map(|o| o.energy).sum();
+        obs.on_frame(&crate::observer::Frame {
+            step_index,
+            step_name,
+            iteration,
+            time: self.state.time,
+            progress,
+            model: &self.model,
+            state: &self.state,
+            fields: &self.fields,
+            energies: &energies,
+            residual,
+            contact_force: self.contact.as_ref().and_then(|c| c.last_forces()),
+        });
+    }
+
     /// Sum of the potentials of the conservative active loads at the current state.
     pub fn load_potential(&self) -> f64 {
         let mut p = 0.0;

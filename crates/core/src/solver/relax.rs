@@ -18,7 +18,7 @@ use rayon::prelude::*;
 
 use crate::element::stiffness::gershgorin_rows;
 use crate::error::{CoreError, Result};
-use crate::observer::{Frame, Observer, StepInfo};
+use crate::observer::{Observer, StepInfo};
 use crate::procedure::step::{RelaxSettings, Relaxation, Step};
 use crate::rigid::{AxisMotion, BodyState, body_mass, gather_tied_forces, place_tied_nodes};
 use crate::solver::assembly::{NODE_CHUNK, forces, internal_forces};
@@ -409,14 +409,13 @@ pub(crate) fn run(
                 });
             }
             if it.is_multiple_of(set.frame_every) && it > 0 {
-                frame(
-                    sim,
+                sim.send_frame(
                     obs,
                     index,
-                    step,
+                    &step.name,
                     total_iter + it,
                     (inc as f64 - 1.0) / set.increments as f64,
-                    rel,
+                    Some(rel),
                 );
             }
             if it.is_multiple_of(200) {
@@ -523,14 +522,13 @@ pub(crate) fn run(
         total_iter += it;
         inc_iters.push(it);
         sim.state.stop();
-        frame(
-            sim,
+        sim.send_frame(
             obs,
             index,
-            step,
+            &step.name,
             total_iter,
             inc as f64 / set.increments as f64,
-            rel,
+            Some(rel),
         );
     }
     sim.state.time = t_end;
@@ -627,33 +625,6 @@ fn residual_hotspots(sim: &Simulation) -> Vec<crate::solver::ResidualHotspot> {
             }
         })
         .collect()
-}
-
-fn frame(
-    sim: &Simulation,
-    obs: &mut dyn Observer,
-    index: usize,
-    step: &Step,
-    iteration: u64,
-    progress: f64,
-    rel: f64,
-) {
-    let mut en = sim.energies;
-    en.strain_film = sim.fields.tri.iter().map(|o| o.energy).sum();
-    en.strain_bar = sim.fields.bar.iter().map(|o| o.energy).sum();
-    obs.on_frame(&Frame {
-        step_index: index,
-        step_name: &step.name,
-        iteration,
-        time: sim.state.time,
-        progress,
-        model: &sim.model,
-        state: &sim.state,
-        fields: &sim.fields,
-        energies: &en,
-        residual: Some(rel),
-        contact_force: sim.contact.as_ref().and_then(|c| c.last_forces()),
-    });
 }
 
 /// Kinetic energy of the current velocities (fictitious masses): the free nodes' part `nodes`
