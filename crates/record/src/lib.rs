@@ -49,7 +49,7 @@ pub use clock::LogClock;
 pub use error::{RecordError, Result};
 pub use json::{ENERGIES_SCHEMA, METRICS_SCHEMA};
 pub use mcap_recorder::{McapOptions, McapRecorder, McapStats, topics};
-pub use mesh::{Energies, Frame, Topology, major_principal, wrinkle_state};
+pub use mesh::{Energies, Frame, Topology, edge_cross, major_principal, wrinkle_state};
 pub use partial::partial_path;
 pub use read::{RunScan, scan_run};
 pub use scene::{ColorRange, HullColoring};

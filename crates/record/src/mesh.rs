@@ -12,6 +12,20 @@ pub mod wrinkle_state {
     pub const SLACK: u8 = 2;
 }
 
+/// `(b − a) × (c − a)` of triangle `a, b, c`: twice its area, along its normal (outward for the
+/// counter-clockwise order of [`Topology::triangles`]).
+pub fn edge_cross(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
+    let (u, v) = (
+        [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+        [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
+    );
+    [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ]
+}
+
 /// The mesh connectivity, fixed for a run: film triangles and bars (tendons, cords), each
 /// given by zero-based node indices into the position array.
 #[derive(Debug, Clone, Copy)]

@@ -7,7 +7,7 @@ use foxglove::messages::{
 
 use crate::color::{Rgb, finite_range, map_range, weighted_quantile_range, wrinkle_color};
 use crate::error::{RecordError, Result};
-use crate::mesh::{Frame, Topology, major_principal};
+use crate::mesh::{Frame, Topology, edge_cross, major_principal};
 
 /// Which field colours the hull in the `/hull` scene.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -271,15 +271,7 @@ fn triangle_areas(topo: &Topology<'_>, frame: &Frame<'_>, out: &mut Vec<f64>, pe
     let x = frame.positions;
     for t in topo.triangles {
         let [a, b, c] = t.map(|n| x[n as usize]);
-        let (u, v) = (
-            [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
-            [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
-        );
-        let n = [
-            u[1] * v[2] - u[2] * v[1],
-            u[2] * v[0] - u[0] * v[2],
-            u[0] * v[1] - u[1] * v[0],
-        ];
+        let n = edge_cross(a, b, c);
         let area = 0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
         if per_node {
             for &k in t {

@@ -139,15 +139,7 @@ impl ExternalLoad for Pressure {
         let s = -self.p * ctx.factor / 6.0;
         for t in &self.tris {
             let [a, b, c] = t.map(|i| x[i as usize]);
-            let (u, v) = (
-                [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
-                [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
-            );
-            let n = [
-                u[1] * v[2] - u[2] * v[1],
-                u[2] * v[0] - u[0] * v[2],
-                u[0] * v[1] - u[1] * v[0],
-            ];
+            let n = cleft_core::record::edge_cross(a, b, c);
             for &i in t {
                 for k in 0..3 {
                     f[i as usize][k] += s * n[k];
