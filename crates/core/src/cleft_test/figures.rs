@@ -149,15 +149,18 @@ pub fn write_figures(t: &CleftTest, dir: &Path) -> Result<Vec<PathBuf>> {
 
     // x: where each bar sits along its tendon (unstressed length from the bottom end, the same
     // material coordinate in both states), so the axis reads in metres at any resolution.
-    let seam = |forces: &[Vec<f64>], k: usize| -> (Vec<f64>, Vec<f64>) {
-        let y = forces.get(k).cloned().unwrap_or_default();
-        let x = f.tendon_station_m.get(k).cloned().unwrap_or_default();
+    fn seam<'a>(x: &'a [Vec<f64>], y: &'a [Vec<f64>], k: usize) -> (&'a [f64], &'a [f64]) {
+        let (x, y) = (
+            x.get(k).map_or(&[][..], |v| v),
+            y.get(k).map_or(&[][..], |v| v),
+        );
         let n = x.len().min(y.len());
-        (x[..n].to_vec(), y[..n].to_vec())
-    };
-    let (xc, cleft) = seam(&f.tendon_force_cleft, f.cleft_seam);
-    let (xa, away) = seam(&f.tendon_force_cleft, f.away_seam);
-    let (xs, sym) = seam(&f.tendon_force_sym, f.cleft_seam);
+        (&x[..n], &y[..n])
+    }
+    let st = &f.tendon_station_m;
+    let (xc, cleft) = seam(st, &f.tendon_force_cleft, f.cleft_seam);
+    let (xa, away) = seam(st, &f.tendon_force_cleft, f.away_seam);
+    let (xs, sym) = seam(st, &f.tendon_force_sym, f.cleft_seam);
     let path = dir.join("tendon_forces.png");
     LinePlot {
         title: "Tendon force, bottom to top",
@@ -166,18 +169,18 @@ pub fn write_figures(t: &CleftTest, dir: &Path) -> Result<Vec<PathBuf>> {
         series: &[
             Series {
                 label: "cleft seam",
-                x: &xc,
-                y: &cleft,
+                x: xc,
+                y: cleft,
             },
             Series {
                 label: "opposite seam",
-                x: &xa,
-                y: &away,
+                x: xa,
+                y: away,
             },
             Series {
                 label: "symmetric",
-                x: &xs,
-                y: &sym,
+                x: xs,
+                y: sym,
             },
         ],
     }

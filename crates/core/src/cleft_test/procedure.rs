@@ -690,7 +690,12 @@ pub fn cleft_from_symmetric(
         mut steps,
         mut iterations,
     } = start;
-    start_frame(&sim, observer);
+    // One frame of the symmetric start, before the seed: a run file then plays the cleft's
+    // formation from the hull it starts from (a relaxation records frames every `frame_every`
+    // iterations and at the end of a step, never at its iteration 0). Sent to the caller's
+    // observer only, so the energy history (which starts at the symmetric state in its own
+    // right) does not count it twice.
+    sim.send_frame(observer, 0, "symmetric start", 0, 1.0, None);
     let mut history = EnergyHistory {
         inner: observer,
         rows: Vec::new(),
@@ -940,15 +945,6 @@ pub fn cleft_from_symmetric(
 
 /// Passes every call through and keeps `(cumulative iteration, strain energy, kinetic energy)`
 /// at each frame, for the energy-history figure.
-/// One frame of the symmetric start, before the seed: a run file then plays the cleft's
-/// formation from the hull it starts from (the relaxation's own frames come every
-/// `frame_every` iterations and at the end of a step, never at its iteration 0). Sent to the
-/// caller's observer only, so the energy history (which starts at the symmetric state in its
-/// own right) does not count it twice.
-fn start_frame(sim: &Simulation, observer: &mut dyn Observer) {
-    sim.send_frame(observer, 0, "symmetric start", 0, 1.0, None);
-}
-
 struct EnergyHistory<'a> {
     inner: &'a mut dyn Observer,
     rows: Vec<(u64, f64, f64)>,
