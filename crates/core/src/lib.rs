@@ -37,5 +37,7 @@ pub use model::{FilmSection, Model, ModelBuilder, Tendon};
 pub use observer::{Frame, NoObserver, Observer, Observers, StepInfo};
 pub use procedure::step::{ExplicitSettings, Method, RelaxSettings, Relaxation, Step};
 pub use rigid::{AxisMotion, BodyConstraint, BodyLoad, BodyState, RigidBody};
-pub use solver::{Energies, Fields, RESIDUAL_HOTSPOTS, ResidualHotspot, Simulation, StepReport};
+pub use solver::{
+    Energies, Fields, RESIDUAL_HOTSPOTS, ResidualHotspot, RigidCorrections, Simulation, StepReport,
+};
 pub use state::State;

@@ -396,3 +396,119 @@ fn a_zero_frame_interval_is_a_bad_parameter_not_a_panic() {
         other => panic!("expected BadParameter naming frame_every, got {other}"),
     }
 }
+
+/// A film square of 1 m in the x–z plane (E·t = 1e5 N/m, 0.1 kg/m²), stretched 1% in a rigid
+/// frame (a body of 0.1 kg tying the square's edge nodes), hangs from two soft vertical tendons
+/// (EA = 20 N, 1 m) at its top corners under gravity. Its slowest mode is the rigid drop of frame
+/// and film together, held by `2EA/L0` = 40 N/m against the taut film's 1e5 N/m: the mode the
+/// rigid-mode correction (`RelaxSettings::rigid_mode_interval`) exists for. Returns the
+/// iterations, the tendons' vertical force over the weight `W` and the frame's drop over the
+/// tendon stretch `W·L0/(2EA)` that equilibrium gives (the tendons stay vertical by symmetry).
+fn hanging_frame(rigid_mode_interval: u64) -> (u64, f64, f64) {
+    let n = 4;
+    let mut b = ModelBuilder::new();
+    let (e, nu, t, rho) = (1e9, 0.3, 1e-4, 1000.0);
+    let f = b.add_film(FilmSection::new(FilmLaw::isotropic(e, nu), t, rho));
+    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
+    let stretch = 1.01;
+    let mut edge = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, z) = (i as f64 / n as f64, j as f64 / n as f64);
+            b.add_node([stretch * x, 0.0, stretch * z]);
+            if i == 0 || j == 0 || i == n || j == n {
+                edge.push(id(i, j));
+            }
+        }
+    }
+    let reference = |k: u32| {
+        let k = k as usize;
+        [
+            (k % (n + 1)) as f64 / n as f64,
+            (k / (n + 1)) as f64 / n as f64,
+        ]
+    };
+    for j in 0..n {
+        for i in 0..n {
+            let (a, bb, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            for tri in [[a, bb, c], [a, c, d]] {
+                b.add_triangle(
+                    tri,
+                    [reference(tri[0]), reference(tri[1]), reference(tri[2])],
+                    f,
+                );
+            }
+        }
+    }
+    let ea = 20.0;
+    let ten = b.add_tendon(Tendon {
+        cable: Cable { ea },
+        mass_per_length: 0.0,
+    });
+    let corners = [id(0, n), id(n, n)];
+    let top = stretch;
+    let anchors = [
+        b.add_node([0.0, 0.0, top + 1.0]),
+        b.add_node([stretch, 0.0, top + 1.0]),
+    ];
+    for k in 0..2 {
+        b.add_bar([anchors[k], corners[k]], 1.0, ten);
+    }
+    let m_frame = 0.1;
+    let i = [[1e-2, 0.0, 0.0], [0.0, 1e-2, 0.0], [0.0, 0.0, 1e-2]];
+    b.add_body(RigidBody::new(
+        "frame",
+        [0.5 * stretch, 0.0, 0.5 * stretch],
+        m_frame,
+        i,
+        edge,
+    ));
+    let mut sim = Simulation::new(b.build().unwrap());
+    sim.constraints.fix_all(&anchors, &sim.state);
+    sim.add_load(Box::new(Gravity::default()), Amplitude::Constant(1.0));
+    let set = RelaxSettings {
+        tolerance: 1e-8,
+        rigid_mode_interval,
+        ..RelaxSettings::default()
+    };
+    let r = sim
+        .run_step(&Step::quasi_static("hang", 1.0, set), &mut NoObserver)
+        .unwrap();
+    let w = (rho * t * 1.0 + m_frame) * 9.80665;
+    let mut lift = 0.0;
+    for (k, bar) in sim.fields.bar.iter().enumerate() {
+        let (a, c) = (
+            sim.state.x[anchors[k] as usize],
+            sim.state.x[corners[k] as usize],
+        );
+        let d = [a[0] - c[0], a[1] - c[1], a[2] - c[2]];
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        lift += bar.axial * d[2] / l;
+    }
+    let drop = top - sim.state.x[corners[0] as usize][2];
+    (r.iterations, lift / w, drop / (w * 1.0 / (2.0 * ea)))
+}
+
+/// The hanging frame reaches the same equilibrium with and without the rigid-mode correction
+/// (the tendons carry the weight, the frame drops by their stretch), and the correction takes
+/// the slow drop in fewer iterations.
+#[test]
+fn rigid_mode_correction_takes_a_hanging_frames_slow_drop_in_fewer_iterations() {
+    let (it_plain, lift_plain, drop_plain) = hanging_frame(0);
+    let (it_rigid, lift_rigid, drop_rigid) = hanging_frame(50);
+    println!(
+        "plain: {it_plain} iterations, lift/W {lift_plain}, drop/stretch {drop_plain}; \
+         rigid modes: {it_rigid}, {lift_rigid}, {drop_rigid}"
+    );
+    for (lift, drop) in [(lift_plain, drop_plain), (lift_rigid, drop_rigid)] {
+        assert!((lift - 1.0).abs() < 1e-6, "tendons carry {lift} W");
+        assert!(
+            (drop - 1.0).abs() < 1e-6,
+            "frame drop {drop} of the tendon stretch"
+        );
+    }
+    assert!(
+        2 * it_rigid < it_plain,
+        "rigid modes {it_rigid} iterations against {it_plain}"
+    );
+}

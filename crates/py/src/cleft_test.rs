@@ -128,7 +128,7 @@ fn tendon_list<'py>(py: Python<'py>, per_seam: Vec<Vec<f64>>) -> PyResult<Bound<
 /// `_cleft.cleft_test(...)` → dict with `summary`, the arrays, `files`; see `cleft.cleft_test`
 /// for the arguments.
 #[pyfunction]
-#[pyo3(signature = (design, resolution, method, dp_bottom, gradient, gravity, start, pattern, raise_to, contact, top_fitting, relaxation, out, progress, seed_max_iterations=None, continue_unconverged_seed=false, contact_rule="ownership"))]
+#[pyo3(signature = (design, resolution, method, dp_bottom, gradient, gravity, start, pattern, raise_to, contact, top_fitting, relaxation, out, progress, seed_max_iterations=None, continue_unconverged_seed=false, contact_rule="ownership", rigid_mode_interval=0))]
 fn cleft_test<'py>(
     py: Python<'py>,
     design: &Bound<'py, PyAny>,
@@ -148,6 +148,7 @@ fn cleft_test<'py>(
     seed_max_iterations: Option<i64>,
     continue_unconverged_seed: bool,
     contact_rule: &str,
+    rigid_mode_interval: i64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut d = convert::design(py, design)?;
     if let Some(p) = pattern {
@@ -199,6 +200,17 @@ fn cleft_test<'py>(
         }
     };
     cfg.continue_unconverged_seed = continue_unconverged_seed;
+    // signed for the same reason as the seed's cap
+    cfg.rigid_mode_interval = u64::try_from(rigid_mode_interval).map_err(|_| {
+        errors::input(
+            py,
+            Some("rigid_mode_interval"),
+            None,
+            format!(
+                "{rigid_mode_interval} is not an interval; give 0 (off) or a count of iterations"
+            ),
+        )
+    })?;
     cfg.contact_vertex_rule =
         cleft_core::contact::VertexRule::from_name(contact_rule).ok_or_else(|| {
             errors::input(

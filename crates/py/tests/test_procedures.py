@@ -482,6 +482,7 @@ def test_cleft_test_vtu_shows_the_out_of_balance_force(test48_cleft):
         # regression: a negative cap was pyo3's OverflowError, not an InputError
         ({"seed_max_iterations": -1}, "seed_max_iterations"),
         ({"contact_rule": "nearest"}, "contact_rule"),
+        ({"rigid_mode_interval": -1}, "rigid_mode_interval"),
     ],
 )
 def test_cleft_test_bad_input(kwargs, field):
@@ -522,6 +523,29 @@ def test_continue_unconverged_seed_runs_the_release_and_still_raises():
             x = ei.value.result.positions
             for h in spots:
                 assert list(x[h["node"]]) == h["position"], h
+
+
+def test_rigid_mode_interval_reaches_the_release_steps_only():
+    # every `interval`-th iteration of a release step either tries the correction (kept or
+    # undone) or skips it; the symmetric start and the seed run without it and report nothing
+    interval = 10
+    with pytest.raises(cleft.DivergedError) as ei:
+        cleft.cleft_test(
+            DESIGNS / "test-48.toml",
+            resolution="8x2",
+            contact=False,
+            seed_max_iterations=50,
+            continue_unconverged_seed=True,
+            rigid_mode_interval=interval,
+        )
+    steps = ei.value.result.summary["steps"]
+    for st in steps:
+        if st["name"].startswith("release"):
+            rc = st["rigid_corrections"]
+            assert rc["kept"] + rc["undone"] + rc["skipped"] == st["iterations"] // interval, st
+        else:
+            assert "rigid_corrections" not in st, st["name"]
+    assert any(st["name"].startswith("release") and st["iterations"] >= interval for st in steps)
 
 
 def test_cleft_test_design_dict_error():

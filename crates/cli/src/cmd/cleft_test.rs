@@ -128,6 +128,11 @@ pub struct CleftTestArgs {
     /// `release_converged` tells how the release went). Without it the test stops there.
     #[arg(long)]
     pub continue_unconverged_seed: bool,
+    /// Kinetic damping in the release and follow-up steps: every N iterations, correct the
+    /// state along the six rigid motions of the free film when they carry most of the motion
+    /// (0: never; docs/PERFORMANCE.md "The release's twist").
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub rigid_mode_interval: u64,
     /// Output folder (MCAP, VTU, PNG figures, summary.json). Nothing is written without it.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -165,6 +170,7 @@ pub fn config(a: &CleftTestArgs) -> anyhow::Result<(Design, CleftTestConfig)> {
     }
     cfg.seed_max_iterations = a.seed_max_iterations;
     cfg.continue_unconverged_seed = a.continue_unconverged_seed;
+    cfg.rigid_mode_interval = a.rigid_mode_interval;
     cfg.contact_vertex_rule = a.contact_rule.rule();
     cfg.contact = a.contact == OnOff::On;
     cfg.top_fitting = match a.top_fitting {

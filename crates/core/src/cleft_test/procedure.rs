@@ -142,6 +142,16 @@ pub struct CleftTestConfig {
     /// How a contact vertex's pairs are combined (`ContactOptions::vertex_rule`); default
     /// ownership, the rule every documented figure was computed with.
     pub contact_vertex_rule: crate::contact::VertexRule,
+    /// `RelaxSettings::rigid_mode_interval` of the release sub-steps and the follow-up with
+    /// kinetic damping (the correction along the free film's rigid motions,
+    /// `solver/rigid_modes.rs`); the symmetric start and the seed keep `relax`'s. 0 (default):
+    /// off. Why these steps: they settle at constant load from a nearby shape, and the thesis
+    /// nasa-b1 release's slowest stretch was a rigid twist of the whole hull (with 1 000: 74 659
+    /// iterations against 90 147, the same end state, docs/PERFORMANCE.md). The seed is a large
+    /// motion that kinetic damping's momentum makes, and corrections there slowed it (the 12×2
+    /// seed: 31 141–32 807 iterations against 22 360). Off by default until the thesis
+    /// validation set has been run with it.
+    pub rigid_mode_interval: u64,
 }
 
 impl CleftTestConfig {
@@ -167,6 +177,7 @@ impl CleftTestConfig {
             seed_max_iterations: None,
             continue_unconverged_seed: false,
             contact_vertex_rule: crate::contact::VertexRule::Ownership,
+            rigid_mode_interval: 0,
         }
     }
 }
@@ -389,7 +400,8 @@ fn pressure_load(b: &Balloon, dp: f64, gradient: f64) -> HydrostaticPressure {
     HydrostaticPressure::new(&b.mesh, b.bottom, b.top, dp, gradient)
 }
 
-/// Runs one step of the test with the configured method and summarises it; a quasi-static step
+/// Runs one step of the test with the configured method and summarises it (`settle`: a release
+/// sub-step or the follow-up, which take [`CleftTestConfig::rigid_mode_interval`]); a quasi-static step
 /// that misses its tolerance is reported with `converged = false`, an interruption or a model
 /// error ends the test.
 fn run(
@@ -399,6 +411,7 @@ fn run(
     cfg: &CleftTestConfig,
     method: CleftMethod,
     max_iterations: Option<u64>,
+    settle: bool,
     observer: &mut dyn Observer,
 ) -> Result<CleftStepSummary> {
     let step = match method {
@@ -406,6 +419,9 @@ fn run(
             let mut relax = cfg.relax.clone();
             if let Some(n) = max_iterations {
                 relax.max_iterations = n;
+            }
+            if settle {
+                relax.rigid_mode_interval = cfg.rigid_mode_interval;
             }
             Step::quasi_static(name, 1.0, relax)
         }
@@ -433,6 +449,7 @@ fn run(
         element_force_s: report.element_force_s,
         contact: report.contact,
         residual_hotspots: report.residual_hotspots,
+        rigid_corrections: report.rigid_corrections,
     })
 }
 
@@ -485,6 +502,7 @@ pub fn symmetric_start(
             cfg,
             CleftMethod::QuasiStatic,
             None,
+            false,
             observer,
         )?);
         return Ok(SymmetricStart {
@@ -502,6 +520,7 @@ pub fn symmetric_start(
         cfg,
         CleftMethod::QuasiStatic,
         None,
+        false,
         observer,
     )?;
     iterations += s.iterations;
@@ -770,6 +789,7 @@ pub fn cleft_from_symmetric(
             cfg,
             cfg.method,
             cfg.seed_max_iterations,
+            false,
             &mut history,
         )?;
         let p = body_position(&sim, b.bottom);
@@ -799,6 +819,7 @@ pub fn cleft_from_symmetric(
                     cfg,
                     cfg.method,
                     None,
+                    true,
                     &mut history,
                 )?;
                 iterations += s.iterations;
@@ -904,6 +925,7 @@ pub fn cleft_from_symmetric(
             cfg,
             cfg.method,
             None,
+            true,
             &mut history,
         )?;
         summary.iterations += s.iterations;

@@ -116,6 +116,10 @@ pub struct InflateStep {
     /// empty.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub residual_hotspots: Vec<crate::ResidualHotspot>,
+    /// What the rigid-mode correction did ([`crate::StepReport::rigid_corrections`]); not
+    /// written when it was off.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rigid_corrections: Option<crate::RigidCorrections>,
 }
 
 /// The result of an inflation (whole-hull figures also for a sector).
@@ -341,6 +345,7 @@ pub fn inflate(
             element_force_s: report.element_force_s,
             contact: report.contact,
             residual_hotspots: report.residual_hotspots,
+            rigid_corrections: report.rigid_corrections,
         });
         if !(ok && report.converged) {
             converged = false;

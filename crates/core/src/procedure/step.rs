@@ -100,6 +100,11 @@ pub struct RelaxSettings {
     pub mass_update_interval: u64,
     /// Emit a frame every this many iterations (and at the end of each increment); at least 1.
     pub frame_every: u64,
+    /// Kinetic damping only: every this many iterations, correct the state along the six rigid
+    /// motions of the free nodes (`solver/rigid_modes.rs`); 0 (default): never. The slowest
+    /// mode of a hull held at its fittings is a rigid motion of the whole film, which only the
+    /// elements at the rims resist.
+    pub rigid_mode_interval: u64,
 }
 
 impl Default for RelaxSettings {
@@ -113,6 +118,7 @@ impl Default for RelaxSettings {
             mass_factor: 0.375,
             mass_update_interval: 1000,
             frame_every: 2000,
+            rigid_mode_interval: 0,
         }
     }
 }

@@ -366,6 +366,7 @@ pub(crate) fn run(
         element_force_s: sim.ws.element_time.as_secs_f64(),
         contact: crate::solver::contact_stage::report(sim),
         residual_hotspots: Vec::new(),
+        rigid_corrections: None,
     };
     obs.on_frame(&Frame {
         step_index: index,

@@ -15,6 +15,7 @@ pub mod contact_stage;
 pub mod explicit;
 pub(crate) mod lbfgs;
 pub mod relax;
+pub(crate) mod rigid_modes;
 pub mod stable;
 
 use serde::Serialize;
@@ -165,6 +166,23 @@ pub struct StepReport {
     /// the residual point at a local cause (VALIDATION's stall items), a spread one at the
     /// whole model still moving.
     pub residual_hotspots: Vec<ResidualHotspot>,
+    /// Kinetic damping with `RelaxSettings::rigid_mode_interval` > 0: what the rigid-mode
+    /// correction did (`None` otherwise).
+    pub rigid_corrections: Option<RigidCorrections>,
+}
+
+/// The rigid-mode corrections of a relaxation step (`solver/rigid_modes.rs`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct RigidCorrections {
+    /// Corrections tried and kept.
+    pub kept: u64,
+    /// Corrections tried and undone (the residual's rigid part did not fall, or the whole
+    /// residual grew too much).
+    pub undone: u64,
+    /// Intervals at which none was tried: less than `rigid_modes::RIGID_SHARE` of the kinetic
+    /// energy was in the rigid motions, or the nodes were at rest (just after a kinetic-energy
+    /// peak). Kept + undone + skipped is the step's iterations over the interval.
+    pub skipped: u64,
 }
 
 /// How many nodes [`StepReport::residual_hotspots`] lists: ten, enough to tell one place from

@@ -23,6 +23,7 @@ use crate::procedure::step::{RelaxSettings, Relaxation, Step};
 use crate::rigid::{AxisMotion, BodyState, body_mass, gather_tied_forces, place_tied_nodes};
 use crate::solver::assembly::{NODE_CHUNK, forces, internal_forces};
 use crate::solver::lbfgs::Lbfgs;
+use crate::solver::rigid_modes::RigidModes;
 use crate::solver::{Simulation, StepReport};
 
 /// FIRE parameters (Bitzek et al., PRL 97, 170201, 2006), their published defaults.
@@ -315,6 +316,8 @@ pub(crate) fn run(
     let mut body_ke = vec![0.0; nb];
     let mut body_ke_prev = vec![0.0; nb];
     let mut lbfgs = (set.algorithm == Relaxation::Lbfgs).then(|| Lbfgs::new(sim));
+    let mut rigid = (set.algorithm == Relaxation::KineticDamping && set.rigid_mode_interval > 0)
+        .then(|| RigidModes::new(sim));
     let mut total_iter = 0u64;
     let mut inc_iters = Vec::with_capacity(set.increments);
     let mut rel = f64::INFINITY;
@@ -397,6 +400,7 @@ pub(crate) fn run(
                     flips,
                     wall,
                     false,
+                    rigid.as_ref(),
                 );
                 obs.on_step_end(&report);
                 return Err(CoreError::NotConverged {
@@ -436,6 +440,7 @@ pub(crate) fn run(
                         flips,
                         wall,
                         false,
+                        rigid.as_ref(),
                     );
                     let mut r = report;
                     r.interrupted = true;
@@ -477,6 +482,18 @@ pub(crate) fn run(
                         move_nodes(sim, 1.0);
                         ke_prev = ke_new_nodes;
                         ke_nodes = Some(ke_new_nodes);
+                    }
+                    if let Some(rm) = rigid.as_mut()
+                        && (it + 1).is_multiple_of(set.rigid_mode_interval)
+                        && rm.correct(sim, &mut body_r, &mut body_v, &mut |s, br| {
+                            residual(s, br).r2
+                        })
+                    {
+                        // the velocities lost their rigid part: that drop of the kinetic
+                        // energy is not a peak, so the search starts again from here
+                        ke_prev = 0.0;
+                        body_ke_prev.iter_mut().for_each(|k| *k = 0.0);
+                        ke_nodes = None;
                     }
                 }
                 Relaxation::Fire => {
@@ -547,6 +564,7 @@ pub(crate) fn run(
         flips,
         wall,
         true,
+        rigid.as_ref(),
     );
     obs.on_step_end(&report);
     Ok(report)
@@ -562,6 +580,7 @@ fn make_report(
     flips: u64,
     wall: Instant,
     converged: bool,
+    rigid: Option<&RigidModes>,
 ) -> StepReport {
     StepReport {
         name: step.name.clone(),
@@ -585,6 +604,7 @@ fn make_report(
         } else {
             residual_hotspots(sim)
         },
+        rigid_corrections: rigid.map(RigidModes::report),
     }
 }
 

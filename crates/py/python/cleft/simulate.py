@@ -350,6 +350,7 @@ def cleft_test(
     seed_max_iterations: Optional[int] = None,
     continue_unconverged_seed: bool = False,
     contact_rule: str = "ownership",
+    rigid_mode_interval: int = 0,
     out: Optional[Union[str, Path]] = None,
     progress: Optional[Progress] = None,
 ) -> CleftTestResult:
@@ -376,7 +377,10 @@ def cleft_test(
     summary's ``converged`` stays ``False`` (so this still raises), ``seed_converged`` and
     ``release_converged`` say which part missed its tolerance. ``contact_rule``: how a contact
     vertex's pairs are combined, ``"ownership"`` (default) or ``"inclusion-exclusion"``, like
-    ``--contact-rule``.
+    ``--contact-rule``. ``rigid_mode_interval``: with kinetic damping, correct the release
+    and follow-up steps every this many iterations along the six rigid motions of the free film
+    (``--rigid-mode-interval``; 0, the default: never); each such step's ``rigid_corrections``
+    in the summary says how many were kept, undone and skipped.
 
     A step that misses its tolerance raises :class:`cleft.DivergedError` (the CLI exits 1); its
     ``result`` attribute holds the :class:`CleftTestResult` reached so far.
@@ -401,6 +405,7 @@ def cleft_test(
         seed_max_iterations,
         continue_unconverged_seed,
         contact_rule,
+        rigid_mode_interval,
     )
     files = [Path(p) for p in raw.pop("files")]
     converged = raw.pop("converged")
