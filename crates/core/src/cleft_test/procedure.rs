@@ -149,8 +149,8 @@ pub struct CleftTestConfig {
     /// nasa-b1 release's slowest stretch was a rigid twist of the whole hull (with 1 000: 74 659
     /// iterations against 90 147, the same end state, docs/PERFORMANCE.md). The seed is a large
     /// motion that kinetic damping's momentum makes, and corrections there slowed it (the 12×2
-    /// seed: 31 141–32 807 iterations against 22 360). Off by default until the thesis
-    /// validation set has been run with it.
+    /// seed: 31 141–32 807 iterations against 22 360). Off by default and experimental: the
+    /// nasa-b4 thesis release took 38 057 iterations with it against 23 279 without.
     pub rigid_mode_interval: u64,
 }
 
