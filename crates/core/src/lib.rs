@@ -28,6 +28,7 @@ pub mod rigid;
 pub mod solver;
 pub mod state;
 pub mod summary;
+mod vec3;
 
 pub use amplitude::{Amplitude, smooth_step};
 pub use constraint::{Constraints, DofConstraint, DofMotion, PlaneConstraint};

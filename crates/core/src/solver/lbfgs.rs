@@ -147,28 +147,34 @@ fn axpy(c: f64, x: &[f64], y: &mut [f64]) {
     }
 }
 
+/// The shortest reference edge (film triangle edge or bar) at each node; infinite at a node
+/// with none. The step caps of L-BFGS and of the rigid-mode correction are a fraction of it.
+pub(crate) fn shortest_incident_edges(model: &crate::model::Model) -> Vec<f64> {
+    let mut h = vec![f64::INFINITY; model.n_nodes()];
+    let tri = &model.triangles;
+    for (c, xy) in tri.nodes.iter().zip(&tri.ref_xy) {
+        for k in 0..3 {
+            let (i, j) = (c[k] as usize, c[(k + 1) % 3] as usize);
+            let (p, q) = (xy[k], xy[(k + 1) % 3]);
+            let l = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+            h[i] = h[i].min(l);
+            h[j] = h[j].min(l);
+        }
+    }
+    for (c, &l) in model.bars.nodes.iter().zip(&model.bars.l0) {
+        for &i in c {
+            h[i as usize] = h[i as usize].min(l);
+        }
+    }
+    h
+}
+
 impl Lbfgs {
     pub(crate) fn new(sim: &Simulation) -> Lbfgs {
         let nn = sim.model.n_nodes();
         let nb = sim.model.bodies.len();
         let n = 3 * nn + 6 * nb;
-        // shortest incident reference edge per node
-        let mut h = vec![f64::INFINITY; nn];
-        let tri = &sim.model.triangles;
-        for (c, xy) in tri.nodes.iter().zip(&tri.ref_xy) {
-            for k in 0..3 {
-                let (i, j) = (c[k] as usize, c[(k + 1) % 3] as usize);
-                let (p, q) = (xy[k], xy[(k + 1) % 3]);
-                let l = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
-                h[i] = h[i].min(l);
-                h[j] = h[j].min(l);
-            }
-        }
-        for (c, &l) in sim.model.bars.nodes.iter().zip(&sim.model.bars.l0) {
-            for &i in c {
-                h[i as usize] = h[i as usize].min(l);
-            }
-        }
+        let h = shortest_incident_edges(&sim.model);
         let cap: Vec<f64> = h
             .iter()
             .enumerate()

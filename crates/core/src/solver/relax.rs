@@ -140,7 +140,8 @@ fn impose(sim: &mut Simulation, t: f64, t_prev: f64) {
     }
 }
 
-fn rotate(bs: &mut BodyState, w: &nalgebra::Vector3<f64>) {
+/// Turn body `bs` by the rotation vector `w` (world axes): `R ← R(w)·R`.
+pub(super) fn rotate(bs: &mut BodyState, w: &nalgebra::Vector3<f64>) {
     let r = nalgebra::Rotation3::new(*w).matrix() * bs.rotation_matrix();
     for i in 0..3 {
         for j in 0..3 {

@@ -44,7 +44,9 @@ use rayon::prelude::*;
 
 use crate::rigid::{AxisMotion, BodyState, body_mass, place_tied_nodes};
 use crate::solver::assembly::NODE_CHUNK;
+use crate::solver::relax::rotate;
 use crate::solver::{RigidCorrections, Simulation};
+use crate::vec3::{cross, dot};
 
 /// Largest node displacement of one finite-difference probe, m. 10 µm: far below the film's
 /// element sizes (≥ 7 mm at the fittings at thesis resolution) and the contact gaps (≥ 1 mm),
@@ -87,18 +89,6 @@ pub(crate) struct RigidModes {
     undone: u64,
 }
 
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
 /// Displacement of point `p` in the rigid motion `q = (t, w)` about `c`: `t + w × (p − c)`.
 fn motion_at(q: &Vector6<f64>, p: [f64; 3], c: [f64; 3]) -> [f64; 3] {
     let w = [q[3], q[4], q[5]];
@@ -125,24 +115,12 @@ impl RigidModes {
 
     /// Scratch for `sim`, whose masks must be compiled (`Simulation::compile_masks`).
     pub(crate) fn new(sim: &Simulation) -> Self {
-        let mask = &sim.ws.mask;
-        let free = |i: u32| mask[i as usize] == 0;
-        let mut shortest = f64::INFINITY;
-        let tri = &sim.model.triangles;
-        for (c, xy) in tri.nodes.iter().zip(&tri.ref_xy) {
-            for k in 0..3 {
-                let (i, j) = (c[k], c[(k + 1) % 3]);
-                if free(i) || free(j) {
-                    let (p, q) = (xy[k], xy[(k + 1) % 3]);
-                    shortest = shortest.min(((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt());
-                }
-            }
-        }
-        for (c, &l) in sim.model.bars.nodes.iter().zip(&sim.model.bars.l0) {
-            if free(c[0]) || free(c[1]) {
-                shortest = shortest.min(l);
-            }
-        }
+        let h = crate::solver::lbfgs::shortest_incident_edges(&sim.model);
+        let shortest = h
+            .iter()
+            .zip(&sim.ws.mask)
+            .filter(|&(_, &m)| m == 0)
+            .fold(f64::INFINITY, |s, (&l, _)| s.min(l));
         RigidModes {
             x_base: vec![[0.0; 3]; sim.model.n_nodes()],
             bodies_base: sim.state.bodies.clone(),
@@ -247,12 +225,7 @@ impl RigidModes {
                     w[k] = 0.0;
                 }
             }
-            let r = nalgebra::Rotation3::new(Vector3::from(w)).matrix() * base.rotation_matrix();
-            for i in 0..3 {
-                for j in 0..3 {
-                    bs.rotation[i][j] = r[(i, j)];
-                }
-            }
+            rotate(bs, &Vector3::from(w));
             let Simulation { model, state, .. } = sim;
             place_tied_nodes(
                 &model.bodies[b],
